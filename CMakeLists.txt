@@ -1,0 +1,55 @@
+cmake_minimum_required(VERSION 3.22)
+project(ldy VERSION 0.1.0 LANGUAGES CXX)
+
+# Release by default: the renderer and the tracker are unusable in Debug.
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+
+set(CMAKE_CXX_STANDARD 17)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+
+option(LDY_NATIVE "Compile for the build machine's CPU (-march=native)" ON)
+option(LDY_BUILD_TESTS "Build the GoogleTest suite" ON)
+option(LDY_BUILD_BENCHMARKS "Build the Google Benchmark programs" ON)
+
+find_program(CCACHE_PROGRAM ccache)
+if(CCACHE_PROGRAM)
+  set(CMAKE_CXX_COMPILER_LAUNCHER ${CCACHE_PROGRAM})
+endif()
+
+add_compile_options(-Wall -Wextra -Wpedantic -Wno-missing-field-initializers)
+if(LDY_NATIVE)
+  add_compile_options(-march=native)
+endif()
+# Bit-identical output must not depend on how the compiler fuses multiply-adds
+# in one translation unit versus another.
+add_compile_options(-ffp-contract=off)
+
+find_package(embree 3.13 REQUIRED)
+find_package(OpenImageIO REQUIRED)
+find_package(TBB REQUIRED)
+find_package(Eigen3 REQUIRED NO_MODULE)
+find_package(yaml-cpp REQUIRED)
+find_package(nlohmann_json REQUIRED)
+find_package(CLI11 REQUIRED)
+find_package(spdlog REQUIRED)
+find_path(RANDOM123_INCLUDE_DIR Random123/philox.h REQUIRED)
+
+add_subdirectory(annotations)
+add_subdirectory(render)
+add_subdirectory(scenes)
+add_subdirectory(tools)
+
+if(LDY_BUILD_TESTS)
+  enable_testing()
+  find_package(GTest REQUIRED)
+  add_subdirectory(tests)
+endif()
+
+if(LDY_BUILD_BENCHMARKS)
+  find_package(benchmark REQUIRED)
+  add_subdirectory(bench)
+endif()

@@ -1,0 +1,6 @@
+add_library(ldy_annotations
+  frame_record.cpp
+  atomic_file.cpp
+)
+target_include_directories(ldy_annotations PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(ldy_annotations PUBLIC nlohmann_json::nlohmann_json)

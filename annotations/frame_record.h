@@ -1,0 +1,51 @@
+// The per-frame record shared by the renderer's ground truth and, later, the
+// tracker's output. Field names are defined here once; docs/ground_truth.md
+// documents them. One reader serves both producers.
+#pragma once
+
+#include <array>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+namespace ldy::annotations {
+
+// Pixel coordinates follow OpenCV: the centre of the top-left pixel is (0, 0),
+// x grows to the right, y grows downwards. A W x H image spans
+// [-0.5, W - 0.5] x [-0.5, H - 0.5].
+struct FrameRecord {
+  std::string image;                            // file name relative to the record file
+  int frame = 0;                                // index within the sequence
+  double time_s = 0.0;                          // middle of the exposure
+  std::optional<std::array<double, 2>> center_px;  // marker centre, sub-pixel
+  std::optional<double> direction_deg;          // image-plane angle, CCW from +x as displayed
+  std::optional<std::array<double, 4>> bbox_px;    // [xmin, ymin, xmax, ymax], clipped to the image
+  double visible_fraction = 0.0;                // sheet area in view and unoccluded, 0..1
+
+  // Ground truth only (absent in tracker output).
+  std::optional<std::array<double, 4>> bbox_unclipped_px;  // tight box before clipping
+  std::optional<double> marker_width_px;        // projected sheet width along its own x axis
+  std::optional<double> altitude_m;             // camera height above the marker plane
+  std::optional<std::array<double, 12>> cam_from_world;  // 3x4, row-major [R | t]
+  std::optional<std::array<double, 4>> intrinsics;       // fx, fy, cx, cy
+  std::optional<double> sun_elevation_deg;
+  std::optional<double> sun_azimuth_deg;        // clockwise from north
+  std::optional<int> image_width;
+  std::optional<int> image_height;
+};
+
+nlohmann::json to_json(const FrameRecord& record);
+
+// Throws std::runtime_error naming `where` (e.g. "file.jsonl:12") and the field.
+FrameRecord from_json(const nlohmann::json& j, const std::string& where);
+
+// Reads a JSON-lines file of records. Blank lines are skipped; a broken line
+// or a bad field throws with file:line and the field name.
+std::vector<FrameRecord> read_records(const std::string& path);
+
+// Writes all records as JSON lines, atomically (temporary file, then rename).
+void write_records(const std::string& path, const std::vector<FrameRecord>& records);
+
+}  // namespace ldy::annotations

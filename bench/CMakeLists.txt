@@ -1,0 +1,2 @@
+add_executable(ldy_bench_render bench_render.cpp)
+target_link_libraries(ldy_bench_render PRIVATE ldy_commands ldy_scenes ldy_render TBB::tbb benchmark::benchmark)

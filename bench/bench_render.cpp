@@ -1,0 +1,114 @@
+// Rendering throughput: frames per second for rendering (and writing) 1280x720
+// frames of the default scene at 4 samples per pixel with sun shadows, and the
+// raw Embree packet ray rate on the same scene as the floor.
+//
+//   build/bench/ldy_bench_render --benchmark_repetitions=5 --benchmark_report_aggregates_only=true
+#include <filesystem>
+#include <limits>
+
+#include <benchmark/benchmark.h>
+#include <tbb/global_control.h>
+
+#include "render/image_io.h"
+#include "render/ray_scene.h"
+#include "render/renderer.h"
+#include "scenes/scene_loader.h"
+#include "tools/render_command.h"
+
+namespace {
+
+using namespace ldy;
+
+render::SceneDescription default_scene() {
+  return scenes::load_scene_text(tools::builtin_default_scene(), "default").description;
+}
+
+// Frames spread over the descent (50 m to 1 m), as a full render visits them.
+int frame_for(const render::SceneDescription& scene, int64_t iteration) {
+  const int n = scene.trajectory.frame_count();
+  return int((iteration * 37) % n);
+}
+
+void BM_RenderFrame(benchmark::State& state) {
+  tbb::global_control threads(tbb::global_control::max_allowed_parallelism, size_t(state.range(0)));
+  const render::SceneDescription scene = default_scene();
+  const render::RayScene ray_scene(scene);
+  const render::FrameRenderer renderer(ray_scene);
+  int64_t i = 0;
+  for (auto _ : state) {
+    render::LinearImage image = renderer.render(frame_for(scene, i++));
+    benchmark::DoNotOptimize(image.rgb.data());
+  }
+  state.counters["frames/s"] = benchmark::Counter(double(state.iterations()), benchmark::Counter::kIsRate);
+}
+BENCHMARK(BM_RenderFrame)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond)->UseRealTime();
+
+void BM_RenderAndWriteFrame(benchmark::State& state) {
+  tbb::global_control threads(tbb::global_control::max_allowed_parallelism, 2);
+  render::SceneDescription scene = default_scene();
+  scene.output.format = state.range(0) ? render::ImageFormat::kJpeg : render::ImageFormat::kPng;
+  const render::RayScene ray_scene(scene);
+  const render::FrameRenderer renderer(ray_scene);
+  const auto dir = std::filesystem::temp_directory_path() / "ldy_bench_render";
+  std::filesystem::create_directories(dir);
+  const std::string path = (dir / (std::string("frame") + render::image_extension(scene.output.format))).string();
+  int64_t i = 0;
+  for (auto _ : state) {
+    const render::LinearImage image = renderer.render(frame_for(scene, i++));
+    render::write_image_rgb8(path, image.width, image.height, render::to_srgb8(image),
+                             scene.output.jpeg_quality);
+  }
+  std::filesystem::remove_all(dir);
+  state.SetLabel(state.range(0) ? "jpeg" : "png");
+  state.counters["frames/s"] = benchmark::Counter(double(state.iterations()), benchmark::Counter::kIsRate);
+}
+BENCHMARK(BM_RenderAndWriteFrame)->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond)->UseRealTime();
+
+// Raw rtcIntersect16 rate: coherent 4x4 primary packets over the full frame,
+// no shading, 4 rays per pixel, on the same scene and camera.
+void BM_PacketRays(benchmark::State& state) {
+  tbb::global_control threads(tbb::global_control::max_allowed_parallelism, 1);
+  const render::SceneDescription scene = default_scene();
+  const render::RayScene ray_scene(scene);
+  const render::FrameRenderer renderer(ray_scene);
+  const render::PinholeCamera cam = renderer.camera(0);
+  const Eigen::Vector3d o = cam.pose().position_world;
+  RTCIntersectContext context;
+  rtcInitIntersectContext(&context);
+  context.flags = RTC_INTERSECT_CONTEXT_FLAG_COHERENT;
+  alignas(64) RTCRayHit16 packet;
+  alignas(64) int valid[16];
+  for (int k = 0; k < 16; ++k) valid[k] = -1;
+  int64_t rays = 0;
+  for (auto _ : state) {
+    for (int y = 0; y < scene.camera.height; y += 4)
+      for (int x = 0; x < scene.camera.width; x += 4)
+        for (int s = 0; s < 4; ++s) {
+          for (int k = 0; k < 16; ++k) {
+            const Eigen::Vector3d d = cam.ray_direction(x + (k & 3) + 0.25 * s, y + (k >> 2));
+            packet.ray.org_x[k] = float(o.x());
+            packet.ray.org_y[k] = float(o.y());
+            packet.ray.org_z[k] = float(o.z());
+            packet.ray.dir_x[k] = float(d.x());
+            packet.ray.dir_y[k] = float(d.y());
+            packet.ray.dir_z[k] = float(d.z());
+            packet.ray.tnear[k] = 0.0f;
+            packet.ray.tfar[k] = std::numeric_limits<float>::infinity();
+            packet.ray.mask[k] = 0xFFFFFFFFu;
+            packet.ray.time[k] = 0.0f;
+            packet.ray.flags[k] = 0;
+            packet.hit.geomID[k] = RTC_INVALID_GEOMETRY_ID;
+          }
+          rtcIntersect16(valid, ray_scene.handle(), &context, &packet);
+          benchmark::DoNotOptimize(packet.hit.geomID[0]);
+          rays += 16;
+        }
+  }
+  state.counters["Mrays/s/thread"] =
+      benchmark::Counter(double(rays) * 1e-6, benchmark::Counter::kIsRate);
+}
+BENCHMARK(BM_PacketRays)->Unit(benchmark::kMillisecond)->UseRealTime();
+
+}  // namespace
+
+BENCHMARK_MAIN();

@@ -1,0 +1,82 @@
+#include "render/camera.h"
+
+#include <cmath>
+
+namespace ldy::render {
+
+namespace {
+constexpr double kDegToRad = M_PI / 180.0;
+}
+
+double CameraIntrinsics::focal_px() const {
+  double half_extent = 0.0;
+  switch (fov_axis) {
+    case FovAxis::kDiagonal:
+      half_extent = 0.5 * std::hypot(double(width), double(height));
+      break;
+    case FovAxis::kHorizontal:
+      half_extent = 0.5 * width;
+      break;
+    case FovAxis::kVertical:
+      half_extent = 0.5 * height;
+      break;
+  }
+  return half_extent / std::tan(0.5 * fov_deg * kDegToRad);
+}
+
+std::optional<FovAxis> parse_fov_axis(const std::string& name) {
+  if (name == "diagonal") return FovAxis::kDiagonal;
+  if (name == "horizontal") return FovAxis::kHorizontal;
+  if (name == "vertical") return FovAxis::kVertical;
+  return std::nullopt;
+}
+
+const char* fov_axis_name(FovAxis axis) {
+  switch (axis) {
+    case FovAxis::kDiagonal: return "diagonal";
+    case FovAxis::kHorizontal: return "horizontal";
+    case FovAxis::kVertical: return "vertical";
+  }
+  return "diagonal";
+}
+
+Eigen::Matrix3d nadir_world_from_cam(double yaw_deg, double pitch_deg, double roll_deg) {
+  const double yaw = yaw_deg * kDegToRad;
+  Eigen::Matrix3d nadir;
+  // Columns: camera x (image right), y (image down), z (optical axis) in world.
+  nadir.col(0) = Eigen::Vector3d(std::cos(yaw), std::sin(yaw), 0.0);
+  nadir.col(1) = Eigen::Vector3d(std::sin(yaw), -std::cos(yaw), 0.0);
+  nadir.col(2) = Eigen::Vector3d(0.0, 0.0, -1.0);
+  // Positive pitch about camera x moves the optical axis toward -y (image top).
+  const Eigen::Matrix3d pitch =
+      Eigen::AngleAxisd(pitch_deg * kDegToRad, Eigen::Vector3d::UnitX()).toRotationMatrix();
+  // Positive roll about camera -y moves the optical axis toward +x (image right).
+  const Eigen::Matrix3d roll =
+      Eigen::AngleAxisd(roll_deg * kDegToRad, Eigen::Vector3d::UnitY()).toRotationMatrix();
+  return nadir * pitch * roll;
+}
+
+PinholeCamera::PinholeCamera(const CameraIntrinsics& intrinsics, const CameraPose& pose)
+    : intrinsics_(intrinsics), pose_(pose), focal_px_(intrinsics.focal_px()) {
+  du_world_ = pose_.world_from_cam.col(0) / focal_px_;
+  dv_world_ = pose_.world_from_cam.col(1) / focal_px_;
+}
+
+Eigen::Vector3d PinholeCamera::to_camera(const Eigen::Vector3d& point_world) const {
+  return pose_.world_from_cam.transpose() * (point_world - pose_.position_world);
+}
+
+std::optional<Eigen::Vector2d> PinholeCamera::project(const Eigen::Vector3d& point_world) const {
+  const Eigen::Vector3d p = to_camera(point_world);
+  if (p.z() <= 1e-9) return std::nullopt;
+  return Eigen::Vector2d(focal_px_ * p.x() / p.z() + intrinsics_.cx(),
+                         focal_px_ * p.y() / p.z() + intrinsics_.cy());
+}
+
+Eigen::Vector3d PinholeCamera::ray_direction(double u, double v) const {
+  const Eigen::Vector3d d_cam((u - intrinsics_.cx()) / focal_px_, (v - intrinsics_.cy()) / focal_px_,
+                              1.0);
+  return pose_.world_from_cam * d_cam;
+}
+
+}  // namespace ldy::render

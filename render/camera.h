@@ -1,0 +1,74 @@
+// Pinhole camera with the DJI Phantom 4's defaults and a downward gimbal.
+#pragma once
+
+#include <optional>
+#include <string>
+
+#include <Eigen/Core>
+#include <Eigen/Geometry>
+
+namespace ldy::render {
+
+enum class FovAxis { kDiagonal, kHorizontal, kVertical };
+
+struct CameraIntrinsics {
+  int width = 1280;          // image width in pixels
+  int height = 720;          // image height in pixels
+  double fov_deg = 94.0;     // field of view measured on fov_axis
+  FovAxis fov_axis = FovAxis::kDiagonal;
+
+  // Focal length in pixels implied by the FOV. Diagonal 94 deg on 1280x720 gives 684.7.
+  double focal_px() const;
+  // Principal point at the image centre, OpenCV pixel-centre convention.
+  double cx() const { return 0.5 * (width - 1); }
+  double cy() const { return 0.5 * (height - 1); }
+};
+
+std::optional<FovAxis> parse_fov_axis(const std::string& name);
+const char* fov_axis_name(FovAxis axis);
+
+// Camera pose: world frame x east, y north, z up; camera frame as OpenCV
+// (x right, y down, z along the optical axis).
+struct CameraPose {
+  Eigen::Vector3d position_world = Eigen::Vector3d::Zero();
+  Eigen::Matrix3d world_from_cam = Eigen::Matrix3d::Identity();
+
+  Eigen::Matrix3d cam_from_world_rotation() const { return world_from_cam.transpose(); }
+  Eigen::Vector3d cam_from_world_translation() const {
+    return -(world_from_cam.transpose() * position_world);
+  }
+};
+
+// The gimbal looks straight down. yaw_deg turns the camera about the vertical
+// (counter-clockwise seen from above; at 0 the image's up is world +y).
+// pitch_deg tilts the optical axis toward the image top (forward), roll_deg
+// toward the image right: the gimbal's residual error.
+Eigen::Matrix3d nadir_world_from_cam(double yaw_deg, double pitch_deg, double roll_deg);
+
+class PinholeCamera {
+ public:
+  PinholeCamera(const CameraIntrinsics& intrinsics, const CameraPose& pose);
+
+  const CameraIntrinsics& intrinsics() const { return intrinsics_; }
+  const CameraPose& pose() const { return pose_; }
+  double focal_px() const { return focal_px_; }
+
+  // Projects a world point to pixels; nullopt if it is not in front of the camera.
+  std::optional<Eigen::Vector2d> project(const Eigen::Vector3d& point_world) const;
+  Eigen::Vector3d to_camera(const Eigen::Vector3d& point_world) const;
+
+  // Unnormalised world-space ray direction through continuous pixel (u, v):
+  // its camera-frame z component is 1, so a ray parameter t is depth along the axis.
+  Eigen::Vector3d ray_direction(double u, double v) const;
+  // d(ray_direction)/du and /dv, used for ray differentials.
+  Eigen::Vector3d ray_direction_du() const { return du_world_; }
+  Eigen::Vector3d ray_direction_dv() const { return dv_world_; }
+
+ private:
+  CameraIntrinsics intrinsics_;
+  CameraPose pose_;
+  double focal_px_;
+  Eigen::Vector3d du_world_, dv_world_;
+};
+
+}  // namespace ldy::render

@@ -1,0 +1,70 @@
+#include "render/image_io.h"
+
+#include <algorithm>
+#include <cmath>
+#include <stdexcept>
+
+#include <OpenImageIO/imageio.h>
+
+#include "annotations/atomic_file.h"
+
+namespace ldy::render {
+
+namespace {
+
+// sRGB encoding via a table over 4096 linear steps (exact enough for 8 bits).
+struct SrgbTable {
+  static constexpr int kSize = 4096;
+  uint8_t value[kSize + 1];
+  SrgbTable() {
+    for (int i = 0; i <= kSize; ++i) {
+      const double l = double(i) / kSize;
+      const double e = l <= 0.0031308 ? 12.92 * l : 1.055 * std::pow(l, 1.0 / 2.4) - 0.055;
+      value[i] = uint8_t(std::lround(std::clamp(e, 0.0, 1.0) * 255.0));
+    }
+  }
+};
+
+}  // namespace
+
+std::vector<uint8_t> to_srgb8(const LinearImage& image) {
+  static const SrgbTable table;
+  std::vector<uint8_t> out(image.rgb.size());
+  for (size_t i = 0; i < image.rgb.size(); ++i) {
+    const float l = std::clamp(image.rgb[i], 0.0f, 1.0f);
+    out[i] = table.value[int(l * SrgbTable::kSize + 0.5f)];
+  }
+  return out;
+}
+
+const char* image_extension(ImageFormat format) {
+  return format == ImageFormat::kJpeg ? ".jpg" : ".png";
+}
+
+void write_image_rgb8(const std::string& path, int width, int height,
+                      const std::vector<uint8_t>& rgb, int jpeg_quality) {
+  // The temporary name keeps the extension so OIIO picks the right writer.
+  const auto dot = path.find_last_of('.');
+  const std::string ext = dot == std::string::npos ? "" : path.substr(dot);
+  annotations::write_atomically(path, [&](const std::string& tmp_base) {
+    const std::string tmp = tmp_base + ext;
+    auto out = OIIO::ImageOutput::create(tmp);
+    if (!out) throw std::runtime_error(path + ": no image writer for this extension");
+    OIIO::ImageSpec spec(width, height, 3, OIIO::TypeDesc::UINT8);
+    spec.attribute("CompressionQuality", jpeg_quality);
+    spec.attribute("png:compressionLevel", 3);
+    spec.attribute("Software", "ldy");
+    if (!out->open(tmp, spec) || !out->write_image(OIIO::TypeDesc::UINT8, rgb.data()) ||
+        !out->close()) {
+      const std::string message = out->geterror();
+      std::remove(tmp.c_str());
+      throw std::runtime_error(path + ": cannot write image: " + message);
+    }
+    if (std::rename(tmp.c_str(), tmp_base.c_str()) != 0) {
+      std::remove(tmp.c_str());
+      throw std::runtime_error(path + ": cannot write image");
+    }
+  });
+}
+
+}  // namespace ldy::render

@@ -1,0 +1,75 @@
+#include "render/marker_pattern.h"
+
+#include <algorithm>
+#include <cmath>
+
+namespace ldy::render {
+
+namespace {
+
+// Spokes lie on four lines through the centre at 0, 45, 90 and 135 degrees.
+bool on_spoke(double x, double y) {
+  constexpr double kHalf = MarkerGeometry::kSpokeHalfWidth;
+  constexpr double kInvSqrt2 = 0.70710678118654752;
+  return std::abs(y) < kHalf || std::abs(x) < kHalf ||
+         std::abs(x - y) * kInvSqrt2 < kHalf || std::abs(x + y) * kInvSqrt2 < kHalf;
+}
+
+bool in_wedge(double x, double y) {
+  // The sector between 45 and 90 degrees: x > 0, y > x.
+  return x >= 0.0 && y > x;
+}
+
+}  // namespace
+
+double MarkerPattern::albedo(double x, double y) const {
+  if (std::abs(x) > 0.5 || std::abs(y) > 0.5) return -1.0;
+  const double r2 = x * x + y * y;
+  constexpr double kC = MarkerGeometry::kCentreDiscRadius;
+  constexpr double kR = MarkerGeometry::kRingOuterRadius;
+  constexpr double kO = MarkerGeometry::kOuterDiscRadius;
+  const bool wedge = in_wedge(x, y);
+  if (r2 >= kO * kO) return wedge ? inks_.white : inks_.dark_grey;
+  // Zones inside the outer disc alternate white / black / white; the wedge inverts
+  // them and a spoke inverts whatever it crosses.
+  bool white = (r2 < kC * kC) || (r2 >= kR * kR);
+  if (wedge) white = !white;
+  if (on_spoke(x, y)) white = !white;
+  return white ? inks_.white : inks_.black;
+}
+
+double MarkerPattern::filtered_albedo(double x, double y, double du_x, double du_y, double dv_x,
+                                      double dv_y) const {
+  // Sub-sample spacing must resolve the spoke width (Nyquist on 0.015 W).
+  const double extent = std::max(std::hypot(du_x, du_y), std::hypot(dv_x, dv_y));
+  const int n = std::clamp(int(std::ceil(extent / MarkerGeometry::kSpokeHalfWidth)), 1, 6);
+  if (n == 1) {
+    const double a = albedo(x, y);
+    return a >= 0.0 ? a : albedo(std::clamp(x, -0.5, 0.5), std::clamp(y, -0.5, 0.5));
+  }
+  double sum = 0.0;
+  int count = 0;
+  for (int j = 0; j < n; ++j) {
+    const double b = (j + 0.5) / n - 0.5;
+    for (int i = 0; i < n; ++i) {
+      const double a = (i + 0.5) / n - 0.5;
+      const double v = albedo(x + a * du_x + b * dv_x, y + a * du_y + b * dv_y);
+      if (v >= 0.0) {
+        sum += v;
+        ++count;
+      }
+    }
+  }
+  if (count == 0) return albedo(std::clamp(x, -0.5, 0.5), std::clamp(y, -0.5, 0.5));
+  return sum / count;
+}
+
+double MarkerPattern::mean_albedo() const {
+  constexpr int kN = 2000;
+  double sum = 0.0;
+  for (int j = 0; j < kN; ++j)
+    for (int i = 0; i < kN; ++i) sum += albedo((i + 0.5) / kN - 0.5, (j + 0.5) / kN - 0.5);
+  return sum / (double(kN) * kN);
+}
+
+}  // namespace ldy::render

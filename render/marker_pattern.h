@@ -1,0 +1,48 @@
+// The 1 m x 1 m landing marker of ../shared/reference/marker.md, evaluated from
+// its exact vector description (no bitmap), with area filtering for distance.
+#pragma once
+
+namespace ldy::render {
+
+// Reflectances of the matte print (linear, 0..1).
+struct MarkerInks {
+  double white = 0.85;
+  double black = 0.04;
+  double dark_grey = 0.18;
+};
+
+// Geometry in units of the sheet width W; values from marker.md (+-0.01 W).
+struct MarkerGeometry {
+  static constexpr double kCentreDiscRadius = 0.10;
+  static constexpr double kRingOuterRadius = 0.28;
+  static constexpr double kOuterDiscRadius = 0.49;
+  static constexpr double kSpokeHalfWidth = 0.0075;
+  static constexpr double kWedgeStartDeg = 45.0;
+  static constexpr double kWedgeEndDeg = 90.0;
+  static constexpr double kDirectionDeg = 67.5;  // wedge bisector, marker frame
+};
+
+class MarkerPattern {
+ public:
+  explicit MarkerPattern(const MarkerInks& inks = {}) : inks_(inks) {}
+
+  // Reflectance at sheet coordinates (x, y) in units of W, origin at the sheet
+  // centre, x right and y up seen from above. Outside |x|, |y| <= 0.5 returns -1.
+  double albedo(double x, double y) const;
+
+  // Mean reflectance over the parallelogram footprint centred at (x, y) spanned
+  // by +-0.5 * (du, dv), all in units of W. Points off the sheet are ignored.
+  // The footprint is subdivided finely enough to resolve the spokes.
+  double filtered_albedo(double x, double y, double du_x, double du_y, double dv_x,
+                         double dv_y) const;
+
+  // Mean reflectance of the whole sheet, by dense numerical integration.
+  double mean_albedo() const;
+
+  const MarkerInks& inks() const { return inks_; }
+
+ private:
+  MarkerInks inks_;
+};
+
+}  // namespace ldy::render

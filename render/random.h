@@ -1,0 +1,40 @@
+// Counter-based random numbers (Random123 Philox4x32-10): every draw is a pure
+// function of (seed, stream, a, b, c), so results never depend on thread
+// scheduling or on the order in which pixels are visited.
+#pragma once
+
+#include <array>
+#include <cstdint>
+
+#include <Random123/philox.h>
+
+namespace ldy::render {
+
+// Named streams keep unrelated uses of one seed independent.
+enum class RandomStream : uint32_t {
+  kPixelSample = 1,
+  kSunDisc = 2,
+  kSceneDistribution = 3,
+  kGroundTexture = 4,
+  kHeightField = 5,
+};
+
+// Four uniform floats in [0, 1) for the counter (a, b, c) under (seed, stream).
+inline std::array<double, 4> philox_uniform4(uint64_t seed, RandomStream stream, uint32_t a,
+                                             uint32_t b, uint32_t c) {
+  using Philox = r123::Philox4x32;
+  const Philox::key_type key = {{uint32_t(seed), uint32_t(seed >> 32) ^ (uint32_t(stream) << 24)}};
+  const Philox::ctr_type ctr = {{a, b, c, uint32_t(stream)}};
+  const Philox::ctr_type r = Philox()(ctr, key);
+  constexpr double kScale = 1.0 / 4294967296.0;
+  return {r[0] * kScale, r[1] * kScale, r[2] * kScale, r[3] * kScale};
+}
+
+inline uint32_t philox_u32(uint64_t seed, RandomStream stream, uint32_t a, uint32_t b, uint32_t c) {
+  using Philox = r123::Philox4x32;
+  const Philox::key_type key = {{uint32_t(seed), uint32_t(seed >> 32) ^ (uint32_t(stream) << 24)}};
+  const Philox::ctr_type ctr = {{a, b, c, uint32_t(stream)}};
+  return Philox()(ctr, key)[0];
+}
+
+}  // namespace ldy::render

@@ -1,0 +1,66 @@
+// The Embree scene of one sequence: ground (plane or height field), the marker
+// sheet and boxes, with what shading needs to know about each hit.
+#pragma once
+
+#include <memory>
+#include <string>
+
+#include <embree3/rtcore.h>
+
+#include "render/ground_texture.h"
+#include "render/marker_pattern.h"
+#include "render/scene_description.h"
+
+namespace ldy::render {
+
+// The ground lies this far below the marker plane (z = 0) so the sheet, lying
+// on it, never z-fights; 3 mm is invisible from the drone.
+constexpr double kGroundBelowMarker_m = 0.003;
+
+class RayScene {
+ public:
+  // Throws std::runtime_error on an Embree error or an unreadable ground image.
+  explicit RayScene(const SceneDescription& description);
+  ~RayScene();
+  RayScene(const RayScene&) = delete;
+  RayScene& operator=(const RayScene&) = delete;
+
+  RTCScene handle() const { return scene_; }
+  unsigned ground_geometry() const { return ground_id_; }
+  unsigned ground_skirt_geometry() const { return skirt_id_; }
+  unsigned marker_geometry() const { return marker_id_; }
+  unsigned boxes_geometry() const { return boxes_id_; }
+  bool is_ground(unsigned geom_id) const { return geom_id == ground_id_ || geom_id == skirt_id_; }
+
+  const GroundTexture& ground_texture() const { return *ground_texture_; }
+  const MarkerPattern& marker_pattern() const { return marker_pattern_; }
+  const SceneDescription& description() const { return description_; }
+
+  // Height of the ground surface (before the marker offset) at world (x, y).
+  double terrain_height(double x, double y) const;
+
+  // Marker frame: world_from_marker maps sheet coordinates in metres to world.
+  Eigen::Vector3d marker_centre_world() const;
+  Eigen::Matrix3d world_from_marker_rotation() const;
+
+ private:
+  void add_plane_ground();
+  void add_height_field_ground();
+  void add_marker();
+  void add_boxes();
+  unsigned attach_quads(const std::vector<float>& xyz, const std::vector<unsigned>& quads);
+
+  SceneDescription description_;
+  RTCDevice device_ = nullptr;
+  RTCScene scene_ = nullptr;
+  unsigned ground_id_ = RTC_INVALID_GEOMETRY_ID;
+  unsigned skirt_id_ = RTC_INVALID_GEOMETRY_ID;
+  unsigned marker_id_ = RTC_INVALID_GEOMETRY_ID;
+  unsigned boxes_id_ = RTC_INVALID_GEOMETRY_ID;
+  std::unique_ptr<GroundTexture> ground_texture_;
+  MarkerPattern marker_pattern_;
+  uint32_t terrain_seed_ = 0;
+  std::string embree_error_;
+};
+
+}  // namespace ldy::render

@@ -1,0 +1,110 @@
+// Everything needed to render one sequence, fully resolved (no distributions):
+// the scenes/ library builds it from a YAML file. Every field has a default.
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include <Eigen/Core>
+
+#include "render/camera.h"
+#include "render/ground_texture.h"
+#include "render/marker_pattern.h"
+#include "render/sun_sky.h"
+
+namespace ldy::render {
+
+struct Trajectory {
+  double start_altitude_m = 50.0;   // camera height above the marker at frame 0
+  double end_altitude_m = 1.0;      // the sequence ends when this height is reached
+  double descent_speed_mps = 6.0;   // vertical speed (Table 5: 4-7 m/s)
+  double fps = 30.0;                // frame rate
+  // Horizontal position of the camera relative to the marker, at the start and
+  // at the end of the descent, interpolated linearly in altitude.
+  Eigen::Vector2d offset_start_m = Eigen::Vector2d::Zero();
+  Eigen::Vector2d offset_end_m = Eigen::Vector2d::Zero();
+  double yaw_deg = 0.0;             // drone heading, CCW from above; 0: image up is +y
+  double gimbal_pitch_deg = 0.0;    // residual tilt toward the image top
+  double gimbal_roll_deg = 0.0;     // residual tilt toward the image right
+
+  int frame_count() const;
+  double time_s(int frame) const { return frame / fps; }
+  double altitude_m(int frame) const;
+};
+
+struct MarkerPlacement {
+  bool enabled = true;      // false renders the ground alone (for tests and negatives)
+  double x_m = 0.0;         // sheet centre, world metres
+  double y_m = 0.0;
+  double yaw_deg = 0.0;     // sheet x axis, CCW from world +x
+  double size_m = 1.0;      // sheet width W
+  MarkerInks inks;
+};
+
+enum class GroundShape { kPlane, kHeightField };
+
+struct GroundSpec {
+  GroundShape shape = GroundShape::kPlane;
+  double extent_m = 4000.0;             // side of the ground square, centred on the marker
+  GroundTextureSpec texture;
+  // Height field (shape == kHeightField): a fractal relief on a grid of quads.
+  double heightfield_extent_m = 400.0;  // side of the relief square; flat beyond
+  double heightfield_cell_m = 1.0;      // grid spacing
+  double heightfield_amplitude_m = 0.4; // standard relief height
+  double heightfield_wavelength_m = 25.0;  // largest relief feature
+  double flat_radius_m = 1.5;           // flat pad around the marker
+};
+
+// A solid box standing on the ground: casts shadows, can cover the marker.
+struct BoxObject {
+  Eigen::Vector2d centre_m = Eigen::Vector2d::Zero();
+  Eigen::Vector3d size_m{1.0, 1.0, 1.0};
+  double yaw_deg = 0.0;
+  Eigen::Vector3d albedo{0.5, 0.5, 0.5};
+};
+
+struct LightingSpec {
+  double latitude_deg = 37.5585;    // Dongguk University, Seoul (the paper's site)
+  double longitude_deg = 126.9986;
+  CivilTime time;                   // date, local clock time, UTC offset
+  double turbidity = 3.0;           // Preetham turbidity: 2 very clear, 10 hazy
+  double cloud_cover = 0.0;         // 0 clear .. 1 overcast
+  bool shadows = true;              // trace shadow rays toward the sun's disc
+};
+
+enum class WhiteBalance { kAuto, kDaylight };
+
+struct RenderSettings {
+  int samples_per_pixel = 4;        // stratified when a perfect square
+  double filter_radius_px = 1.0;    // tent (triangle) pixel filter radius
+  int tile_size_px = 32;            // multiple of 4 (the 4x4 ray packet)
+  double exposure_key = 0.85;       // linear value of a white (albedo 1) sunlit surface
+  double exposure_ev = 0.0;         // extra exposure in stops
+  WhiteBalance white_balance = WhiteBalance::kAuto;
+};
+
+enum class ImageFormat { kPng, kJpeg };
+
+struct OutputSpec {
+  ImageFormat format = ImageFormat::kPng;
+  int jpeg_quality = 95;
+};
+
+struct SceneDescription {
+  std::string name = "default";
+  uint64_t seed = 1;
+  CameraIntrinsics camera;
+  Trajectory trajectory;
+  MarkerPlacement marker;
+  GroundSpec ground;
+  std::vector<BoxObject> boxes;
+  LightingSpec lighting;
+  RenderSettings render;
+  OutputSpec output;
+
+  // Pose of the camera at a frame, from the trajectory and the marker position.
+  CameraPose camera_pose(int frame) const;
+  SkyLight sky_light() const;
+};
+
+}  // namespace ldy::render

@@ -1,0 +1,21 @@
+# Paper preset (Table 5 of Nguyen et al. 2018): afternoon, close (10 m to 1 m),
+# landing speed 6 m/s, winter, cloudy.
+name: afternoon-close
+seed: 22
+trajectory:
+  start_altitude_m: 10
+  end_altitude_m: 1
+  descent_speed_mps: 6
+  offset_start_m: [{uniform: [-2, 2]}, {uniform: [-2, 2]}]
+  offset_end_m: [{uniform: [-0.3, 0.3]}, {uniform: [-0.3, 0.3]}]
+  yaw_deg: {uniform: [0, 360]}
+  gimbal_pitch_deg: {normal: [0, 0.5]}
+  gimbal_roll_deg: {normal: [0, 0.5]}
+marker:
+  yaw_deg: {uniform: [0, 360]}
+ground:
+  texture: asphalt
+lighting:
+  time_of_day: afternoon
+  date: "2017-01-16"
+  cloud_cover: 0.8

@@ -1,0 +1,441 @@
+#include "scenes/scene_loader.h"
+
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <functional>
+#include <set>
+#include <sstream>
+#include <vector>
+
+#include <yaml-cpp/yaml.h>
+
+#include "render/random.h"
+
+namespace ldy::scenes {
+
+namespace {
+
+using render::RandomStream;
+
+uint32_t fnv1a(const std::string& s) {
+  uint32_t h = 2166136261u;
+  for (unsigned char c : s) {
+    h ^= c;
+    h *= 16777619u;
+  }
+  return h;
+}
+
+// Reads one YAML map, remembering which keys were used, so that leftovers can
+// be reported as unknown (pbrt's ReportUnused).
+class Section {
+ public:
+  Section(const YAML::Node& node, std::string path, const std::string& file, YAML::Node resolved,
+          uint64_t seed, uint32_t sequence)
+      : node_(node), path_(std::move(path)), file_(file), resolved_(resolved), seed_(seed),
+        sequence_(sequence) {
+    if (node_ && !node_.IsNull() && !node_.IsMap()) fail(node_, path_, "expected a mapping of keys");
+  }
+
+  [[noreturn]] void fail(const YAML::Node& at, const std::string& key, const std::string& what) const {
+    std::ostringstream msg;
+    msg << file_;
+    if (at && at.Mark().line >= 0) msg << ':' << at.Mark().line + 1 << ':' << at.Mark().column + 1;
+    msg << ": " << key << ": " << what;
+    throw SceneError(msg.str());
+  }
+
+  std::string key_path(const std::string& key) const { return path_.empty() ? key : path_ + "." + key; }
+
+  YAML::Node get(const std::string& key) {
+    used_.insert(key);
+    if (!node_ || !node_.IsMap()) return YAML::Node(YAML::NodeType::Undefined);
+    const YAML::Node& map = node_;  // const lookup: never inserts the key
+    return map[key];
+  }
+  // The node under key, or an undefined node; does not mark the key used.
+  YAML::Node raw(const std::string& key) const {
+    const YAML::Node& map = node_;
+    if (!map || !map.IsMap()) return YAML::Node(YAML::NodeType::Undefined);
+    return map[key];
+  }
+
+  bool has(const std::string& key) const {
+    const YAML::Node& map = node_;
+    return map && map.IsMap() && map[key];
+  }
+
+  double number(const std::string& key, double fallback, double lo, double hi) {
+    const YAML::Node n = get(key);
+    const double v = n ? draw_number(n, key_path(key)) : fallback;
+    check_range(n, key, v, lo, hi);
+    resolved_[key] = v;
+    return v;
+  }
+
+  int integer(const std::string& key, int fallback, int lo, int hi) {
+    const YAML::Node n = get(key);
+    const double v = n ? draw_number(n, key_path(key)) : fallback;
+    if (n && v != std::floor(v)) fail(n, key_path(key), "expected an integer, got " + format(v));
+    check_range(n, key, v, lo, hi);
+    resolved_[key] = int(v);
+    return int(v);
+  }
+
+  bool boolean(const std::string& key, bool fallback) {
+    const YAML::Node n = get(key);
+    bool v = fallback;
+    if (n) {
+      if (!n.IsScalar() || !YAML::convert<bool>::decode(n, v))
+        fail(n, key_path(key), "expected true or false");
+    }
+    resolved_[key] = v;
+    return v;
+  }
+
+  std::string text(const std::string& key, const std::string& fallback) {
+    const YAML::Node n = get(key);
+    std::string v = fallback;
+    if (n) {
+      const YAML::Node chosen = draw_scalar(n, key_path(key));
+      if (!chosen.IsScalar()) fail(n, key_path(key), "expected a string");
+      v = chosen.as<std::string>();
+    }
+    resolved_[key] = v;
+    return v;
+  }
+
+  // A string from a fixed set; the error lists the choices.
+  std::string option(const std::string& key, const std::string& fallback,
+                     const std::vector<std::string>& allowed) {
+    const YAML::Node n = get(key);
+    const std::string v = text(key, fallback);
+    bool ok = false;
+    std::string list;
+    for (const auto& a : allowed) {
+      ok = ok || a == v;
+      list += (list.empty() ? "" : ", ") + a;
+    }
+    if (!ok) fail(n, key_path(key), "must be one of " + list + ", got '" + v + "'");
+    return v;
+  }
+
+  // A fixed-length list of numbers, each of which may be a distribution.
+  template <int N>
+  Eigen::Matrix<double, N, 1> vector(const std::string& key, const Eigen::Matrix<double, N, 1>& fallback,
+                                     double lo, double hi) {
+    const YAML::Node n = get(key);
+    Eigen::Matrix<double, N, 1> v = fallback;
+    if (n) {
+      if (!n.IsSequence() || int(n.size()) != N)
+        fail(n, key_path(key), "expected a list of " + std::to_string(N) + " numbers");
+      for (int i = 0; i < N; ++i) {
+        v[i] = draw_number(n[i], key_path(key) + "[" + std::to_string(i) + "]");
+        if (v[i] < lo || v[i] > hi)
+          fail(n[i], key_path(key), "each value must lie in [" + format(lo) + ", " + format(hi) +
+                                        "], got " + format(v[i]));
+      }
+    }
+    YAML::Node out(YAML::NodeType::Sequence);
+    for (int i = 0; i < N; ++i) out.push_back(v[i]);
+    out.SetStyle(YAML::EmitterStyle::Flow);
+    resolved_[key] = out;
+    return v;
+  }
+
+  Section child(const std::string& key) {
+    const YAML::Node n = get(key);
+    YAML::Node sub = resolved_[key];
+    if (!sub.IsMap()) sub = YAML::Node(YAML::NodeType::Map);
+    resolved_[key] = sub;
+    return Section(n, key_path(key), file_, sub, seed_, sequence_);
+  }
+
+  // Throws for the first key that no one asked for.
+  void reject_unused() const {
+    if (!node_ || !node_.IsMap()) return;
+    for (const auto& kv : node_) {
+      const std::string key = kv.first.as<std::string>();
+      if (!used_.count(key)) fail(kv.first, key_path(key), "unknown key");
+    }
+  }
+
+  const YAML::Node& node() const { return node_; }
+  const std::string& file() const { return file_; }
+  uint64_t seed() const { return seed_; }
+  uint32_t sequence() const { return sequence_; }
+  YAML::Node resolved() const { return resolved_; }
+
+ private:
+  static std::string format(double v) {
+    std::ostringstream s;
+    s << v;
+    return s.str();
+  }
+
+  void check_range(const YAML::Node& n, const std::string& key, double v, double lo, double hi) const {
+    if (!(v >= lo && v <= hi))
+      fail(n, key_path(key), "must lie in [" + format(lo) + ", " + format(hi) + "], got " + format(v));
+  }
+
+  std::array<double, 4> uniforms(const std::string& field) const {
+    return render::philox_uniform4(seed_, RandomStream::kSceneDistribution, fnv1a(field), sequence_, 0);
+  }
+
+  // A plain scalar, or the member chosen by {choice: [...]}.
+  YAML::Node draw_scalar(const YAML::Node& n, const std::string& field) const {
+    if (n.IsMap()) {
+      if (n.size() != 1 || !n["choice"])
+        fail(n, field, "a string field takes a value or {choice: [...]}");
+      const YAML::Node list = n["choice"];
+      if (!list.IsSequence() || list.size() == 0) fail(n, field, "choice needs a non-empty list");
+      const size_t index = std::min(size_t(uniforms(field)[0] * list.size()), list.size() - 1);
+      return list[index];
+    }
+    return n;
+  }
+
+  double scalar_number(const YAML::Node& n, const std::string& field) const {
+    double v;
+    if (!n.IsScalar() || !YAML::convert<double>::decode(n, v) || !std::isfinite(v))
+      fail(n, field, "expected a number");
+    return v;
+  }
+
+  double draw_number(const YAML::Node& n, const std::string& field) const {
+    if (!n.IsMap()) return scalar_number(n, field);
+    if (n.size() != 1) fail(n, field, "a distribution has exactly one of uniform, normal, choice");
+    const auto kv = *n.begin();
+    const std::string kind = kv.first.as<std::string>();
+    const YAML::Node args = kv.second;
+    const auto u = uniforms(field);
+    if (kind == "choice") {
+      if (!args.IsSequence() || args.size() == 0) fail(n, field, "choice needs a non-empty list");
+      const size_t index = std::min(size_t(u[0] * args.size()), args.size() - 1);
+      return scalar_number(args[index], field);
+    }
+    if (!args.IsSequence() || args.size() != 2)
+      fail(n, field, kind + " takes a list of two numbers");
+    const double a = scalar_number(args[0], field), b = scalar_number(args[1], field);
+    if (kind == "uniform") {
+      if (b < a) fail(n, field, "uniform needs lo <= hi");
+      return a + (b - a) * u[0];
+    }
+    if (kind == "normal") {
+      if (b < 0) fail(n, field, "normal needs a standard deviation >= 0");
+      // Box-Muller on two independent uniforms; u[0] is in [0, 1), so use 1 - u.
+      const double g = std::sqrt(-2.0 * std::log(1.0 - u[0])) * std::cos(2.0 * M_PI * u[1]);
+      return a + b * g;
+    }
+    fail(n, field, "unknown distribution '" + kind + "' (uniform, normal or choice)");
+  }
+
+  YAML::Node node_;
+  std::string path_;
+  std::string file_;
+  YAML::Node resolved_;
+  uint64_t seed_;
+  uint32_t sequence_;
+  std::set<std::string> used_;
+};
+
+// Paths inside a scene (ground images) are relative to the scene file.
+std::string relative_to(const std::string& file, const std::string& path) {
+  namespace fs = std::filesystem;
+  if (path.empty() || fs::path(path).is_absolute()) return path;
+  return (fs::path(file).parent_path() / path).lexically_normal().string();
+}
+
+render::SceneDescription parse(const YAML::Node& root, const std::string& file, uint64_t seed,
+                               uint32_t sequence, YAML::Node resolved) {
+  using namespace render;
+  SceneDescription d;
+  Section top(root, "", file, resolved, seed, sequence);
+  top.get("seed");  // consumed by the caller
+  resolved["seed"] = seed;
+  d.seed = seed;
+  d.name = top.text("name", std::filesystem::path(file).stem().string());
+
+  {
+    Section s = top.child("camera");
+    d.camera.width = s.integer("width", 1280, 16, 8192);
+    d.camera.height = s.integer("height", 720, 16, 8192);
+    d.camera.fov_deg = s.number("fov_deg", 94.0, 1.0, 170.0);
+    d.camera.fov_axis = *parse_fov_axis(s.option("fov_axis", "diagonal", {"diagonal", "horizontal", "vertical"}));
+    s.reject_unused();
+  }
+  {
+    Section s = top.child("trajectory");
+    Trajectory& t = d.trajectory;
+    t.start_altitude_m = s.number("start_altitude_m", 50.0, 0.2, 1000.0);
+    t.end_altitude_m = s.number("end_altitude_m", 1.0, 0.2, 1000.0);
+    if (t.end_altitude_m > t.start_altitude_m)
+      s.fail(s.raw("end_altitude_m"), s.key_path("end_altitude_m"),
+             "must not exceed start_altitude_m (" + std::to_string(t.start_altitude_m) + ")");
+    t.descent_speed_mps = s.number("descent_speed_mps", 6.0, 0.01, 50.0);
+    t.fps = s.number("fps", 30.0, 0.1, 1000.0);
+    t.offset_start_m = s.vector<2>("offset_start_m", Eigen::Vector2d::Zero(), -500.0, 500.0);
+    t.offset_end_m = s.vector<2>("offset_end_m", Eigen::Vector2d::Zero(), -500.0, 500.0);
+    t.yaw_deg = s.number("yaw_deg", 0.0, -3600.0, 3600.0);
+    t.gimbal_pitch_deg = s.number("gimbal_pitch_deg", 0.0, -30.0, 30.0);
+    t.gimbal_roll_deg = s.number("gimbal_roll_deg", 0.0, -30.0, 30.0);
+    s.reject_unused();
+  }
+  {
+    Section s = top.child("marker");
+    MarkerPlacement& m = d.marker;
+    m.enabled = s.boolean("enabled", true);
+    m.x_m = s.number("x_m", 0.0, -1000.0, 1000.0);
+    m.y_m = s.number("y_m", 0.0, -1000.0, 1000.0);
+    m.yaw_deg = s.number("yaw_deg", 0.0, -3600.0, 3600.0);
+    m.size_m = s.number("size_m", 1.0, 0.05, 20.0);
+    s.reject_unused();
+  }
+  {
+    Section s = top.child("ground");
+    GroundSpec& g = d.ground;
+    g.shape = s.option("shape", "plane", {"plane", "heightfield"}) == "plane" ? GroundShape::kPlane
+                                                                              : GroundShape::kHeightField;
+    g.extent_m = s.number("extent_m", 4000.0, 10.0, 100000.0);
+    const std::string family = s.option(
+        "texture", "grass", {"grass", "asphalt", "concrete", "soil", "gravel", "uniform", "image"});
+    g.texture.family = *parse_ground_family(family);
+    g.texture.scale = s.number("texture_scale", 1.0, 0.01, 100.0);
+    g.texture.uniform_albedo = s.vector<3>("albedo", Eigen::Vector3d(0.3, 0.3, 0.3), 0.0, 1.0);
+    const YAML::Node image_node = s.raw("image");
+    g.texture.image_path = relative_to(file, s.text("image", ""));
+    g.texture.image_metres_per_pixel = s.number("image_m_per_px", 0.01, 1e-5, 10.0);
+    if (g.texture.family == GroundFamily::kImage) {
+      if (g.texture.image_path.empty())
+        s.fail(s.node(), s.key_path("image"), "texture 'image' needs an image file");
+      if (!std::filesystem::is_regular_file(g.texture.image_path))
+        s.fail(image_node, s.key_path("image"), "no such file: " + g.texture.image_path);
+    }
+    Section h = s.child("heightfield");
+    g.heightfield_extent_m = h.number("extent_m", 400.0, 4.0, 5000.0);
+    g.heightfield_cell_m = h.number("cell_m", 1.0, 0.05, 50.0);
+    if (g.heightfield_extent_m / g.heightfield_cell_m > 4096)
+      h.fail(h.node(), h.key_path("cell_m"), "more than 4096 cells per side");
+    g.heightfield_amplitude_m = h.number("amplitude_m", 0.4, 0.0, 50.0);
+    g.heightfield_wavelength_m = h.number("wavelength_m", 25.0, 0.1, 1000.0);
+    g.flat_radius_m = h.number("flat_radius_m", 1.5, 0.0, 100.0);
+    h.reject_unused();
+    s.reject_unused();
+  }
+  {
+    const YAML::Node list = top.get("boxes");
+    YAML::Node out(YAML::NodeType::Sequence);
+    if (list && !list.IsNull()) {
+      if (!list.IsSequence()) top.fail(list, "boxes", "expected a list of boxes");
+      for (size_t i = 0; i < list.size(); ++i) {
+        YAML::Node item_resolved(YAML::NodeType::Map);
+        Section b(list[i], "boxes[" + std::to_string(i) + "]", file, item_resolved, seed, sequence);
+        BoxObject box;
+        box.centre_m.x() = b.number("x_m", 0.0, -1000.0, 1000.0);
+        box.centre_m.y() = b.number("y_m", 0.0, -1000.0, 1000.0);
+        box.size_m = b.vector<3>("size_m", Eigen::Vector3d(1, 1, 1), 0.001, 100.0);
+        box.yaw_deg = b.number("yaw_deg", 0.0, -3600.0, 3600.0);
+        box.albedo = b.vector<3>("albedo", Eigen::Vector3d(0.5, 0.5, 0.5), 0.0, 1.0);
+        b.reject_unused();
+        d.boxes.push_back(box);
+        out.push_back(item_resolved);
+      }
+    }
+    resolved["boxes"] = out;
+  }
+  {
+    Section s = top.child("lighting");
+    LightingSpec& l = d.lighting;
+    const YAML::Node tod_node = s.raw("time_of_day");
+    const std::string tod = s.option("time_of_day", "afternoon", {"morning", "afternoon", "evening"});
+    const std::string preset_clock = tod == "morning" ? "10:00" : tod == "evening" ? "18:00" : "14:00";
+    if (tod_node && s.has("local_time"))
+      s.fail(s.raw("local_time"), s.key_path("local_time"), "give time_of_day or local_time, not both");
+    const std::string clock = s.text("local_time", preset_clock);
+    if (std::string e = parse_clock(clock, l.time.hours); !e.empty())
+      s.fail(s.raw("local_time"), s.key_path("local_time"), e);
+    const std::string date = s.text("date", "2017-09-20");
+    if (std::string e = parse_date(date, l.time); !e.empty())
+      s.fail(s.raw("date"), s.key_path("date"), e);
+    l.time.utc_offset_h = s.number("utc_offset_h", 9.0, -14.0, 14.0);
+    l.latitude_deg = s.number("latitude_deg", 37.5585, -90.0, 90.0);
+    l.longitude_deg = s.number("longitude_deg", 126.9986, -180.0, 180.0);
+    l.turbidity = s.number("turbidity", 3.0, 1.7, 10.0);
+    l.cloud_cover = s.number("cloud_cover", 0.0, 0.0, 1.0);
+    l.shadows = s.boolean("shadows", true);
+    s.reject_unused();
+  }
+  {
+    Section s = top.child("render");
+    RenderSettings& r = d.render;
+    r.samples_per_pixel = s.integer("samples_per_pixel", 4, 1, 1024);
+    r.filter_radius_px = s.number("filter_radius_px", 1.0, 0.0, 4.0);
+    r.tile_size_px = s.integer("tile_size_px", 32, 4, 512);
+    if (r.tile_size_px % 4 != 0)
+      s.fail(s.raw("tile_size_px"), s.key_path("tile_size_px"), "must be a multiple of 4");
+    r.exposure_key = s.number("exposure_key", 0.85, 0.01, 10.0);
+    r.exposure_ev = s.number("exposure_ev", 0.0, -10.0, 10.0);
+    r.white_balance = s.option("white_balance", "auto", {"auto", "daylight"}) == "auto"
+                          ? WhiteBalance::kAuto
+                          : WhiteBalance::kDaylight;
+    s.reject_unused();
+  }
+  {
+    Section s = top.child("output");
+    d.output.format = s.option("format", "png", {"png", "jpg"}) == "png" ? ImageFormat::kPng
+                                                                        : ImageFormat::kJpeg;
+    d.output.jpeg_quality = s.integer("jpeg_quality", 95, 1, 100);
+    s.reject_unused();
+  }
+  top.reject_unused();
+  return d;
+}
+
+LoadedScene load(const YAML::Node& root, const std::string& name, const LoadOptions& options) {
+  if (root && !root.IsNull() && !root.IsMap())
+    throw SceneError(name + ":1:1: expected a mapping of sections at the top level");
+  uint64_t seed = 1;
+  if (root && root.IsMap() && root["seed"]) {
+    const YAML::Node n = root["seed"];
+    uint64_t v;
+    if (!n.IsScalar() || !YAML::convert<uint64_t>::decode(n, v))
+      throw SceneError(name + ":" + std::to_string(n.Mark().line + 1) + ":" +
+                       std::to_string(n.Mark().column + 1) + ": seed: expected a non-negative integer");
+    seed = v;
+  }
+  if (options.seed) seed = *options.seed;
+  YAML::Node resolved(YAML::NodeType::Map);
+  LoadedScene out;
+  out.description = parse(root, name, seed, options.sequence, resolved);
+  out.source_path = name;
+  YAML::Emitter emitter;
+  emitter << resolved;
+  out.resolved_yaml = std::string("# Resolved scene: every field with the value used.\n") +
+                      emitter.c_str() + "\n";
+  return out;
+}
+
+}  // namespace
+
+LoadedScene load_scene_text(const std::string& yaml, const std::string& source_name,
+                            const LoadOptions& options) {
+  YAML::Node root;
+  try {
+    root = YAML::Load(yaml);
+  } catch (const YAML::ParserException& e) {
+    throw SceneError(source_name + ":" + std::to_string(e.mark.line + 1) + ":" +
+                     std::to_string(e.mark.column + 1) + ": YAML syntax error: " + e.msg);
+  }
+  return load(root, source_name, options);
+}
+
+LoadedScene load_scene_file(const std::string& path, const LoadOptions& options) {
+  std::ifstream in(path);
+  if (!in) throw SceneError(path + ": cannot open scene file");
+  std::stringstream text;
+  text << in.rdbuf();
+  return load_scene_text(text.str(), path, options);
+}
+
+}  // namespace ldy::scenes

@@ -1,0 +1,125 @@
+#include "tools/render_command.h"
+
+#include <chrono>
+#include <cstdio>
+#include <filesystem>
+#include <future>
+#include <memory>
+#include <vector>
+
+#include <spdlog/spdlog.h>
+#include <tbb/global_control.h>
+#include <tbb/task_arena.h>
+
+#include "annotations/atomic_file.h"
+#include "annotations/frame_record.h"
+#include "render/ground_truth.h"
+#include "render/image_io.h"
+#include "render/ray_scene.h"
+#include "render/renderer.h"
+#include "scenes/scene_loader.h"
+#include "tools/default_scene.h"
+
+namespace ldy::tools {
+
+namespace fs = std::filesystem;
+
+const char* builtin_default_scene() { return kDefaultSceneYaml; }
+
+namespace {
+
+bool folder_has_entries(const fs::path& dir) {
+  std::error_code ec;
+  return fs::exists(dir, ec) && fs::is_directory(dir, ec) && !fs::is_empty(dir, ec);
+}
+
+}  // namespace
+
+int run_render(const RenderOptions& options) {
+  scenes::LoadOptions load_options;
+  load_options.seed = options.seed;
+  scenes::LoadedScene loaded;
+  try {
+    loaded = options.scene_path.empty()
+                 ? scenes::load_scene_text(builtin_default_scene(), "<built-in default scene>", load_options)
+                 : scenes::load_scene_file(options.scene_path, load_options);
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "ldy render: %s\n", e.what());
+    return 2;
+  }
+  if (options.stride < 1 || options.first_frame < 0 || (options.frames && *options.frames < 1)) {
+    std::fprintf(stderr, "ldy render: --frames and --stride must be >= 1, --first >= 0\n");
+    return 2;
+  }
+  const render::SceneDescription& scene = loaded.description;
+  const int total = scene.trajectory.frame_count();
+  std::vector<int> frames;
+  for (int f = options.first_frame; f < total; f += options.stride) {
+    if (options.frames && int(frames.size()) >= *options.frames) break;
+    frames.push_back(f);
+  }
+  if (frames.empty()) {
+    std::fprintf(stderr, "ldy render: --first %d is past the sequence's %d frames\n",
+                 options.first_frame, total);
+    return 2;
+  }
+
+  const fs::path out(options.out_dir);
+  if (folder_has_entries(out) && !options.overwrite) {
+    std::fprintf(stderr, "ldy render: %s is not empty (use --overwrite to render into it)\n",
+                 out.c_str());
+    return 2;
+  }
+  const bool created = !fs::exists(out);
+
+  const int threads = options.threads > 0 ? options.threads : int(tbb::info::default_concurrency());
+  tbb::global_control parallelism(tbb::global_control::max_allowed_parallelism, size_t(threads));
+  tbb::task_arena arena(threads);
+
+  try {
+    std::error_code ec;
+    fs::create_directories(out, ec);
+    if (ec) throw std::runtime_error(out.string() + ": cannot create folder: " + ec.message());
+    annotations::write_text_atomically((out / "scene_resolved.yaml").string(), loaded.resolved_yaml);
+
+    const render::RayScene ray_scene(scene);
+    const render::FrameRenderer renderer(ray_scene);
+    std::vector<annotations::FrameRecord> records;
+    records.reserve(frames.size());
+    std::future<void> pending_write;
+    const auto start = std::chrono::steady_clock::now();
+    for (size_t i = 0; i < frames.size(); ++i) {
+      const int frame = frames[i];
+      char name[64];
+      std::snprintf(name, sizeof name, "frame_%05d%s", frame, render::image_extension(scene.output.format));
+      render::LinearImage image;
+      arena.execute([&] { image = renderer.render(frame); });
+      records.push_back(render::compute_ground_truth(ray_scene, renderer, frame, name));
+      // Encode and write this frame while the next one renders.
+      if (pending_write.valid()) pending_write.get();
+      auto pixels = std::make_shared<std::vector<uint8_t>>(render::to_srgb8(image));
+      const std::string path = (out / name).string();
+      const int width = image.width, height = image.height, quality = scene.output.jpeg_quality;
+      pending_write = std::async(std::launch::async, [path, pixels, width, height, quality] {
+        render::write_image_rgb8(path, width, height, *pixels, quality);
+      });
+      if (!options.quiet && (i + 1 == frames.size() || (i + 1) % 30 == 0)) {
+        const double elapsed =
+            std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+        spdlog::info("rendered {}/{} frames, {:.1f} frames/s", i + 1, frames.size(), (i + 1) / elapsed);
+      }
+    }
+    if (pending_write.valid()) pending_write.get();
+    annotations::write_records((out / "groundtruth.jsonl").string(), records);
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "ldy render: %s\n", e.what());
+    if (created) {
+      std::error_code ignored;
+      fs::remove_all(out, ignored);
+    }
+    return 1;
+  }
+  return 0;
+}
+
+}  // namespace ldy::tools
