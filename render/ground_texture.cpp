@@ -221,6 +221,7 @@ class ImageGround final : public GroundTexture {
     const float dsdy = float(fp.dy.x() / width_m_), dtdy = float(-fp.dy.y() / height_m_);
     float rgb[3] = {0, 0, 0};
     OIIO::TextureSystem::Perthread* thread_info = system_->get_perthread_info();
+
     if (!system_->texture(handle_, thread_info, opt, s, t, dsdx, dtdx, dsdy, dtdy, 3, rgb))
       return Rgbf(0.0f, 0.0f, 0.0f);
     // Image files hold sRGB-encoded values; the renderer works in linear light.

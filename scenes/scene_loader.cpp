@@ -353,6 +353,8 @@ render::SceneDescription parse(const YAML::Node& root, const std::string& file, 
     if (tod_node && s.has("local_time"))
       s.fail(s.raw("local_time"), s.key_path("local_time"), "give time_of_day or local_time, not both");
     const std::string clock = s.text("local_time", preset_clock);
+    // The resolved scene keeps the clock time only, so that it reloads.
+    s.resolved().remove("time_of_day");
     if (std::string e = parse_clock(clock, l.time.hours); !e.empty())
       s.fail(s.raw("local_time"), s.key_path("local_time"), e);
     const std::string date = s.text("date", "2017-09-20");

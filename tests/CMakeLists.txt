@@ -1,0 +1,26 @@
+include(GoogleTest)
+
+# One test program per library, named after the folder it checks.
+function(ldy_test name)
+  add_executable(${name} ${ARGN})
+  target_link_libraries(${name} PRIVATE ldy_commands ldy_scenes ldy_render ldy_annotations
+                        GTest::gtest_main TBB::tbb OpenImageIO::OpenImageIO)
+  target_include_directories(${name} PRIVATE ${PROJECT_SOURCE_DIR})
+  target_compile_definitions(${name} PRIVATE LDY_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
+endfunction()
+
+ldy_test(test_annotations annotations/frame_record_test.cpp)
+ldy_test(test_render
+  render/camera_test.cpp
+  render/marker_pattern_test.cpp
+  render/sun_sky_test.cpp
+  render/ground_truth_test.cpp
+  render/rendering_test.cpp
+  render/determinism_test.cpp
+  render/image_measure.cpp)
+ldy_test(test_scenes scenes/scene_loader_test.cpp)
+ldy_test(test_tools tools/render_command_test.cpp)
+
+# GCC 12 warns inside its own AVX-512 headers when Eigen's QR is inlined with -march=native.
+set_source_files_properties(render/image_measure.cpp PROPERTIES COMPILE_OPTIONS -Wno-maybe-uninitialized)

@@ -1,0 +1,84 @@
+#include "annotations/frame_record.h"
+
+#include <filesystem>
+#include <fstream>
+
+#include <gtest/gtest.h>
+
+#include "annotations/atomic_file.h"
+
+namespace ldy::annotations {
+namespace {
+
+namespace fs = std::filesystem;
+
+fs::path temp_dir(const std::string& name) {
+  const fs::path dir = fs::temp_directory_path() / ("ldy_test_" + name);
+  fs::remove_all(dir);
+  fs::create_directories(dir);
+  return dir;
+}
+
+TEST(FrameRecord, RoundTripsThroughJsonLines) {
+  FrameRecord a;
+  a.image = "frame_00001.png";
+  a.frame = 1;
+  a.time_s = 1.0 / 30;
+  a.center_px = std::array<double, 2>{640.25, 360.75};
+  a.direction_deg = 67.5;
+  a.bbox_px = std::array<double, 4>{600, 320, 680, 400};
+  a.visible_fraction = 0.75;
+  a.altitude_m = 12.5;
+  FrameRecord b;
+  b.image = "frame_00002.png";  // a negative: no centre, no box
+  const fs::path path = temp_dir("records") / "gt.jsonl";
+  write_records(path.string(), {a, b});
+  const auto back = read_records(path.string());
+  ASSERT_EQ(back.size(), 2u);
+  EXPECT_EQ(back[0].image, a.image);
+  EXPECT_EQ(back[0].center_px, a.center_px);
+  EXPECT_EQ(back[0].direction_deg, a.direction_deg);
+  EXPECT_EQ(back[0].bbox_px, a.bbox_px);
+  EXPECT_DOUBLE_EQ(back[0].visible_fraction, 0.75);
+  EXPECT_EQ(back[0].altitude_m, 12.5);
+  EXPECT_FALSE(back[1].center_px.has_value());
+  EXPECT_FALSE(back[1].bbox_px.has_value());
+}
+
+TEST(FrameRecord, BrokenLineNamesFileLineAndField) {
+  const fs::path path = temp_dir("broken") / "gt.jsonl";
+  std::ofstream(path) << "{\"image\": \"a.png\"}\n\n{\"image\": \"b.png\", \"center_px\": [1]}\n";
+  try {
+    read_records(path.string());
+    FAIL() << "expected an error";
+  } catch (const std::runtime_error& e) {
+    const std::string msg = e.what();
+    EXPECT_NE(msg.find(path.string() + ":3"), std::string::npos) << msg;
+    EXPECT_NE(msg.find("center_px"), std::string::npos) << msg;
+  }
+  std::ofstream(path) << "{\"image\": \"a.png\"\n";
+  EXPECT_THROW(read_records(path.string()), std::runtime_error);
+  std::ofstream(path) << "{\"frame\": 3}\n";
+  EXPECT_THROW(read_records(path.string()), std::runtime_error);
+}
+
+TEST(AtomicFile, FailedWriteLeavesNothing) {
+  const fs::path dir = temp_dir("atomic");
+  const fs::path target = dir / "out.txt";
+  EXPECT_THROW(write_atomically(target.string(),
+                                [](const std::string& tmp) {
+                                  std::ofstream(tmp) << "half";
+                                  throw std::runtime_error("disk full");
+                                }),
+               std::runtime_error);
+  EXPECT_TRUE(fs::is_empty(dir));
+  write_text_atomically(target.string(), "whole\n");
+  std::ifstream in(target);
+  std::string line;
+  std::getline(in, line);
+  EXPECT_EQ(line, "whole");
+  EXPECT_THROW(write_text_atomically((dir / "no_such_dir" / "x.txt").string(), "x"), std::runtime_error);
+}
+
+}  // namespace
+}  // namespace ldy::annotations

@@ -1,0 +1,62 @@
+#include <gtest/gtest.h>
+#include <tbb/task_arena.h>
+
+#include "render/ray_scene.h"
+#include "render/renderer.h"
+#include "tests/render/image_measure.h"
+
+namespace ldy::render {
+namespace {
+
+// A scene with every feature that could depend on scheduling: relief, boxes,
+// soft shadows, a procedural ground and many tiles.
+SceneDescription busy_scene() {
+  SceneDescription s = testing::still_scene(15.0, 40.0, {0.7, -0.3}, 15.0);
+  s.camera.width = 320;
+  s.camera.height = 184;  // not a multiple of the tile size
+  s.render.samples_per_pixel = 4;
+  s.render.tile_size_px = 16;
+  s.ground.texture.family = GroundFamily::kGravel;
+  s.ground.shape = GroundShape::kHeightField;
+  s.ground.heightfield_extent_m = 120.0;
+  s.lighting.shadows = true;
+  BoxObject box;
+  box.centre_m = {1.5, 1.0};
+  box.size_m = {0.8, 0.5, 1.5};
+  s.boxes.push_back(box);
+  return s;
+}
+
+LinearImage render_with_threads(const SceneDescription& scene, int threads) {
+  tbb::task_arena arena(threads);
+  LinearImage image;
+  arena.execute([&] {
+    const RayScene ray_scene(scene);
+    const FrameRenderer renderer(ray_scene);
+    image = renderer.render(0);
+  });
+  return image;
+}
+
+TEST(Determinism, SameSceneAndSeedGiveBitIdenticalImagesAtAnyThreadCount) {
+  const SceneDescription scene = busy_scene();
+  const LinearImage one = render_with_threads(scene, 1);
+  const LinearImage two = render_with_threads(scene, 2);
+  const LinearImage again = render_with_threads(scene, 2);
+  const LinearImage four = render_with_threads(scene, 4);
+  ASSERT_EQ(one.rgb.size(), two.rgb.size());
+  EXPECT_TRUE(one.rgb == two.rgb);
+  EXPECT_TRUE(two.rgb == again.rgb);
+  EXPECT_TRUE(one.rgb == four.rgb);
+}
+
+TEST(Determinism, TheSeedChangesTheSamples) {
+  SceneDescription scene = busy_scene();
+  const LinearImage a = render_with_threads(scene, 2);
+  scene.seed = 2;
+  const LinearImage b = render_with_threads(scene, 2);
+  EXPECT_FALSE(a.rgb == b.rgb);
+}
+
+}  // namespace
+}  // namespace ldy::render

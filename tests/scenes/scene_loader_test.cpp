@@ -1,0 +1,159 @@
+#include "scenes/scene_loader.h"
+
+#include <filesystem>
+
+#include <gtest/gtest.h>
+
+namespace ldy::scenes {
+namespace {
+
+std::string error_of(const std::string& yaml) {
+  try {
+    load_scene_text(yaml, "test.yaml");
+  } catch (const SceneError& e) {
+    return e.what();
+  }
+  return "";
+}
+
+TEST(SceneLoader, EmptyFileGivesTheDocumentedDefaults) {
+  const auto s = load_scene_text("", "empty.yaml").description;
+  EXPECT_EQ(s.camera.width, 1280);
+  EXPECT_EQ(s.camera.height, 720);
+  EXPECT_NEAR(s.camera.focal_px(), 684.7, 0.1);
+  EXPECT_EQ(s.trajectory.start_altitude_m, 50.0);
+  EXPECT_EQ(s.trajectory.end_altitude_m, 1.0);
+  EXPECT_EQ(s.trajectory.fps, 30.0);
+  EXPECT_EQ(s.marker.size_m, 1.0);
+  EXPECT_NEAR(s.lighting.time.hours, 14.0, 1e-12);  // afternoon
+  EXPECT_EQ(s.render.samples_per_pixel, 4);
+  EXPECT_EQ(s.seed, 1u);
+}
+
+TEST(SceneLoader, TimeOfDayPresets) {
+  EXPECT_NEAR(load_scene_text("lighting: {time_of_day: morning}", "t").description.lighting.time.hours, 10.0, 1e-12);
+  EXPECT_NEAR(load_scene_text("lighting: {time_of_day: evening}", "t").description.lighting.time.hours, 18.0, 1e-12);
+  EXPECT_NEAR(load_scene_text("lighting: {local_time: '07:45'}", "t").description.lighting.time.hours, 7.75, 1e-12);
+}
+
+TEST(SceneLoader, DistributionsAreSeededAndInRange) {
+  const std::string yaml = R"(
+trajectory:
+  descent_speed_mps: {uniform: [4, 7]}
+  yaw_deg: {normal: [0, 10]}
+  offset_start_m: [{uniform: [-2, 2]}, 0.5]
+marker:
+  yaw_deg: {choice: [0, 90, 180]}
+ground:
+  texture: {choice: [grass, asphalt]}
+)";
+  std::set<double> speeds;
+  std::set<std::string> textures;
+  for (uint32_t sequence = 0; sequence < 40; ++sequence) {
+    LoadOptions options;
+    options.sequence = sequence;
+    const auto a = load_scene_text(yaml, "t", options);
+    const auto b = load_scene_text(yaml, "t", options);
+    EXPECT_EQ(a.resolved_yaml, b.resolved_yaml);  // deterministic
+    const auto& d = a.description;
+    EXPECT_GE(d.trajectory.descent_speed_mps, 4.0);
+    EXPECT_LT(d.trajectory.descent_speed_mps, 7.0);
+    EXPECT_GE(d.trajectory.offset_start_m.x(), -2.0);
+    EXPECT_LE(d.trajectory.offset_start_m.x(), 2.0);
+    EXPECT_EQ(d.trajectory.offset_start_m.y(), 0.5);
+    EXPECT_TRUE(d.marker.yaw_deg == 0 || d.marker.yaw_deg == 90 || d.marker.yaw_deg == 180);
+    speeds.insert(d.trajectory.descent_speed_mps);
+    textures.insert(ldy::render::ground_family_name(d.ground.texture.family));
+  }
+  EXPECT_EQ(speeds.size(), 40u);
+  EXPECT_EQ(textures.size(), 2u);
+  LoadOptions other;
+  other.seed = 77;
+  EXPECT_NE(load_scene_text(yaml, "t", other).description.trajectory.descent_speed_mps,
+            load_scene_text(yaml, "t").description.trajectory.descent_speed_mps);
+}
+
+TEST(SceneLoader, ResolvedSceneReloadsToTheSameValues) {
+  const std::string yaml = "trajectory: {descent_speed_mps: {uniform: [4, 7]}}\nmarker: {yaw_deg: {normal: [0, 30]}}\n";
+  const auto first = load_scene_text(yaml, "t", LoadOptions{5, 3});
+  const auto again = load_scene_text(first.resolved_yaml, "resolved.yaml");
+  EXPECT_EQ(again.description.trajectory.descent_speed_mps, first.description.trajectory.descent_speed_mps);
+  EXPECT_EQ(again.description.marker.yaw_deg, first.description.marker.yaw_deg);
+  EXPECT_EQ(again.description.seed, 5u);
+  EXPECT_EQ(again.resolved_yaml, first.resolved_yaml);
+}
+
+struct BadInput {
+  const char* yaml;
+  const char* location;  // file:line expected in the message
+  const char* key;       // key path expected in the message
+};
+
+void PrintTo(const BadInput& b, std::ostream* os) { *os << "'" << b.yaml << "'"; }
+
+class BadScene : public ::testing::TestWithParam<BadInput> {};
+
+TEST_P(BadScene, NamesFileLineAndKey) {
+  const BadInput& bad = GetParam();
+  const std::string message = error_of(bad.yaml);
+  ASSERT_FALSE(message.empty()) << "no error for: " << bad.yaml;
+  EXPECT_NE(message.find(bad.location), std::string::npos) << message;
+  EXPECT_NE(message.find(bad.key), std::string::npos) << message;
+}
+
+INSTANTIATE_TEST_SUITE_P(
+    Errors, BadScene,
+    ::testing::Values(
+        BadInput{"camera:\n  widht: 1280\n", "test.yaml:2:", "camera.widht"},                      // unknown key
+        BadInput{"bogus: 1\n", "test.yaml:1:", "bogus"},                                            // unknown section
+        BadInput{"camera:\n  width: wide\n", "test.yaml:2:", "camera.width"},                       // wrong type
+        BadInput{"camera:\n  width: 12.5\n", "test.yaml:2:", "camera.width"},                       // not an integer
+        BadInput{"trajectory:\n  start_altitude_m: -3\n", "test.yaml:2:", "trajectory.start_altitude_m"},  // range
+        BadInput{"trajectory:\n  start_altitude_m: 5\n  end_altitude_m: 8\n", "test.yaml:3:", "trajectory.end_altitude_m"},
+        BadInput{"marker:\n  yaw_deg: {uniform: [5]}\n", "test.yaml:2:", "marker.yaw_deg"},        // bad distribution
+        BadInput{"marker:\n  yaw_deg: {gamma: [1, 2]}\n", "test.yaml:2:", "marker.yaw_deg"},       // unknown distribution
+        BadInput{"marker:\n  size_m: {uniform: [0.5, 80]}\n", "test.yaml:2:", "marker.size_m"},    // drawn value out of range
+        BadInput{"ground:\n  texture: lava\n", "test.yaml:2:", "ground.texture"},                   // bad enum
+        BadInput{"ground:\n  texture: image\n  image: missing.png\n", "test.yaml:3:", "ground.image"},  // missing file
+        BadInput{"lighting:\n  date: 2017-02-30\n", "test.yaml:2:", "lighting.date"},
+        BadInput{"lighting:\n  time_of_day: noon\n", "test.yaml:2:", "lighting.time_of_day"},
+        BadInput{"lighting:\n  time_of_day: morning\n  local_time: '09:00'\n", "test.yaml:3:", "lighting.local_time"},
+        BadInput{"lighting:\n  shadows: maybe\n", "test.yaml:2:", "lighting.shadows"},
+        BadInput{"trajectory:\n  offset_start_m: [1, 2, 3]\n", "test.yaml:2:", "trajectory.offset_start_m"},
+        BadInput{"boxes:\n  - {x_m: 1, colour: red}\n", "test.yaml:2:", "boxes[0].colour"},
+        BadInput{"render:\n  tile_size_px: 30\n", "test.yaml:2:", "render.tile_size_px"},
+        BadInput{"camera: [1, 2]\n", "test.yaml:1:", "camera"},
+        BadInput{"camera:\n  width: [1280\n", "test.yaml:", "YAML syntax error"},
+        BadInput{"seed: -4\n", "test.yaml:1:", "seed"}));
+
+TEST(SceneLoader, MissingFileIsAnError) {
+  EXPECT_THROW(load_scene_file("/nonexistent/scene.yaml"), SceneError);
+}
+
+TEST(SceneLoader, EveryShippedSceneLoads) {
+  int count = 0;
+  for (const auto& entry : std::filesystem::directory_iterator(std::string(LDY_SOURCE_DIR) + "/scenes")) {
+    if (entry.path().extension() != ".yaml") continue;
+    SCOPED_TRACE(entry.path().string());
+    const auto loaded = load_scene_file(entry.path().string());
+    EXPECT_GT(loaded.description.trajectory.frame_count(), 1);
+    ++count;
+  }
+  EXPECT_GE(count, 7);  // default plus the six paper presets
+}
+
+TEST(SceneLoader, PaperPresetsMatchTableFive) {
+  const std::string dir = std::string(LDY_SOURCE_DIR) + "/scenes/";
+  const auto far = load_scene_file(dir + "afternoon-far.yaml").description;
+  EXPECT_EQ(far.trajectory.start_altitude_m, 50.0);
+  EXPECT_EQ(far.trajectory.end_altitude_m, 10.0);
+  EXPECT_EQ(far.trajectory.descent_speed_mps, 7.0);
+  const auto close = load_scene_file(dir + "morning-close.yaml").description;
+  EXPECT_EQ(close.trajectory.start_altitude_m, 10.0);
+  EXPECT_EQ(close.trajectory.end_altitude_m, 1.0);
+  EXPECT_EQ(close.trajectory.descent_speed_mps, 4.0);
+  EXPECT_NEAR(load_scene_file(dir + "evening-far.yaml").description.lighting.time.hours, 18.0, 1e-12);
+}
+
+}  // namespace
+}  // namespace ldy::scenes

@@ -1,0 +1,109 @@
+#include "tools/render_command.h"
+
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+
+#include <gtest/gtest.h>
+
+#include "annotations/frame_record.h"
+
+namespace ldy::tools {
+namespace {
+
+namespace fs = std::filesystem;
+
+fs::path fresh(const std::string& name) {
+  const fs::path p = fs::temp_directory_path() / ("ldy_test_" + name);
+  fs::remove_all(p);
+  return p;
+}
+
+std::string write_scene(const std::string& name, const std::string& yaml) {
+  const fs::path p = fs::temp_directory_path() / ("ldy_test_" + name + ".yaml");
+  std::ofstream(p) << yaml;
+  return p.string();
+}
+
+std::string slurp(const fs::path& p) {
+  std::ifstream in(p, std::ios::binary);
+  std::stringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+const char* kSmallScene = R"(
+camera: {width: 256, height: 144}
+trajectory: {start_altitude_m: 12, end_altitude_m: 2, descent_speed_mps: 6}
+marker: {yaw_deg: {uniform: [0, 360]}}
+ground: {texture: concrete}
+boxes:
+  - {x_m: 1.5, y_m: 0.5, size_m: [0.5, 0.5, 2]}
+)";
+
+TEST(RenderCommand, WritesFramesGroundTruthAndResolvedScene) {
+  RenderOptions o;
+  o.scene_path = write_scene("small", kSmallScene);
+  o.out_dir = fresh("render_ok").string();
+  o.frames = 3;
+  o.stride = 10;
+  o.quiet = true;
+  ASSERT_EQ(run_render(o), 0);
+  const auto records = annotations::read_records((fs::path(o.out_dir) / "groundtruth.jsonl").string());
+  ASSERT_EQ(records.size(), 3u);
+  EXPECT_EQ(records[1].frame, 10);
+  for (const auto& r : records) {
+    EXPECT_TRUE(fs::is_regular_file(fs::path(o.out_dir) / r.image)) << r.image;
+    EXPECT_TRUE(r.center_px.has_value());
+  }
+  EXPECT_TRUE(fs::is_regular_file(fs::path(o.out_dir) / "scene_resolved.yaml"));
+  // A second run into the same folder refuses.
+  EXPECT_NE(run_render(o), 0);
+}
+
+TEST(RenderCommand, OutputIsBitIdenticalAcrossRunsAndThreadCounts) {
+  RenderOptions o;
+  o.scene_path = write_scene("determinism", kSmallScene);
+  o.frames = 2;
+  o.stride = 7;
+  o.quiet = true;
+  std::vector<fs::path> dirs;
+  for (int threads : {1, 2, 2}) {
+    o.threads = threads;
+    o.out_dir = fresh("render_threads_" + std::to_string(dirs.size())).string();
+    ASSERT_EQ(run_render(o), 0);
+    dirs.push_back(o.out_dir);
+  }
+  for (const char* name : {"frame_00000.png", "frame_00007.png", "groundtruth.jsonl", "scene_resolved.yaml"})
+    for (size_t i = 1; i < dirs.size(); ++i)
+      EXPECT_EQ(slurp(dirs[0] / name), slurp(dirs[i] / name)) << name;
+}
+
+TEST(RenderCommand, BadSceneWritesNothing) {
+  for (const char* yaml : {"camera:\n  widht: 3\n", "trajectory: {start_altitude_m: abc}\n",
+                           "ground: {texture: image, image: nothere.png}\n", "[1, 2"}) {
+    RenderOptions o;
+    o.scene_path = write_scene("bad", yaml);
+    o.out_dir = fresh("render_bad").string();
+    o.quiet = true;
+    EXPECT_EQ(run_render(o), 2) << yaml;
+    EXPECT_FALSE(fs::exists(o.out_dir)) << yaml;
+  }
+}
+
+TEST(RenderCommand, UnwritableFolderIsAClearErrorAndLeavesNothing) {
+  RenderOptions o;
+  o.scene_path = write_scene("small2", kSmallScene);
+  o.out_dir = "/proc/ldy_cannot_write_here";
+  o.frames = 1;
+  o.quiet = true;
+  EXPECT_EQ(run_render(o), 1);
+  EXPECT_FALSE(fs::exists(o.out_dir));
+}
+
+TEST(RenderCommand, BuiltInDefaultSceneIsTheShippedFile) {
+  EXPECT_EQ(std::string(builtin_default_scene()), slurp(std::string(LDY_SOURCE_DIR) + "/scenes/default.yaml"));
+}
+
+}  // namespace
+}  // namespace ldy::tools
