@@ -12,7 +12,7 @@ namespace ldy::render {
 
 namespace {
 
-using Rgbf = Eigen::Array3f;
+constexpr int kLanes = kMaxGroundLanes;
 
 inline uint32_t mix32(uint32_t h) {
   h ^= h >> 16;
@@ -23,85 +23,83 @@ inline uint32_t mix32(uint32_t h) {
   return h;
 }
 
-inline uint32_t hash2(int32_t ix, int32_t iy, uint32_t seed) {
-  return mix32(uint32_t(ix) * 0x9E3779B1U ^ mix32(uint32_t(iy) * 0x85EBCA77U ^ seed));
+// Lattice hash: cheap enough for SIMD lanes, no visible structure.
+inline uint32_t lattice_hash(int32_t ix, int32_t iy, uint32_t seed) {
+  uint32_t h = uint32_t(ix) * 0x8da6b343U ^ uint32_t(iy) * 0xd8163841U ^ seed;
+  h ^= h >> 15;
+  h *= 0x2c1b3c6dU;
+  h ^= h >> 12;
+  h *= 0x297a2d39U;
+  h ^= h >> 15;
+  return h;
 }
 
 inline float hash_unit(int32_t ix, int32_t iy, uint32_t seed) {
-  return float(hash2(ix, iy, seed) >> 8) * (1.0f / 16777216.0f);
+  return float(lattice_hash(ix, iy, seed) >> 8) * (1.0f / 16777216.0f);
+}
+
+// floor() as integer plus fraction, written so that it vectorises.
+inline int32_t floor_split(float x, float& fraction) {
+  int32_t i = int32_t(x);
+  i -= (x < float(i)) ? 1 : 0;
+  fraction = x - float(i);
+  return i;
 }
 
 inline float smootherstep(float t) { return t * t * t * (t * (t * 6.0f - 15.0f) + 10.0f); }
 
-// 2-D gradient noise in about [-1, 1], period-free (hash of the lattice cell).
-float gradient_noise(float x, float y, uint32_t seed) {
-  const float fx = std::floor(x), fy = std::floor(y);
-  const int32_t ix = int32_t(fx), iy = int32_t(fy);
-  const float tx = x - fx, ty = y - fy;
+// 2-D gradient noise in about [-1, 1]: diagonal gradients chosen by the hash
+// of each lattice corner; infinite and non-periodic.
+inline float gradient_noise(float x, float y, uint32_t seed) {
+  float tx, ty;
+  const int32_t ix = floor_split(x, tx), iy = floor_split(y, ty);
   auto corner = [&](int32_t cx, int32_t cy, float dx, float dy) {
-    const uint32_t h = hash2(ix + cx, iy + cy, seed);
-    // Eight unit gradient directions.
-    static const float kGx[8] = {1, -1, 0, 0, 0.7071f, -0.7071f, 0.7071f, -0.7071f};
-    static const float kGy[8] = {0, 0, 1, -1, 0.7071f, 0.7071f, -0.7071f, -0.7071f};
-    return kGx[h & 7] * dx + kGy[h & 7] * dy;
+    const uint32_t h = lattice_hash(ix + cx, iy + cy, seed);
+    return ((h & 1U) ? dx : -dx) + ((h & 2U) ? dy : -dy);
   };
   const float n00 = corner(0, 0, tx, ty), n10 = corner(1, 0, tx - 1, ty);
   const float n01 = corner(0, 1, tx, ty - 1), n11 = corner(1, 1, tx - 1, ty - 1);
   const float u = smootherstep(tx), v = smootherstep(ty);
   const float a = n00 + u * (n10 - n00), b = n01 + u * (n11 - n01);
-  return 1.4142f * (a + v * (b - a));
+  return 0.7071f * (a + v * (b - a));
 }
 
 // Weight of a feature of the given wavelength seen through a footprint: 1 when
-// well resolved, fading to 0 (its mean) as it nears the sampling limit.
+// well resolved, fading to 0 (its mean) below two footprints.
 inline float band_limit(float wavelength, float footprint) {
   const float ratio = wavelength / std::max(footprint, 1e-6f);
   return std::clamp((ratio - 2.0f) * 0.5f, 0.0f, 1.0f);
 }
 
-// Band-limited fractal noise from wavelength_max down to wavelength_min.
-float fbm(float x, float y, float wavelength_max, float wavelength_min, float footprint,
-          uint32_t seed, float gain = 0.5f) {
-  float sum = 0.0f, amplitude = 1.0f, norm = 0.0f;
-  // Rotate each octave to hide lattice alignment.
-  float c = 1.0f, s = 0.0f;
-  constexpr float kRc = 0.8f, kRs = 0.6f;
+// Band-limited fractal noise from wavelength_max down to wavelength_min, for
+// every lane; octaves are rotated against each other to hide the lattice.
+void fbm(const float* x, const float* y, const float* footprint, int n, float wavelength_max,
+         float wavelength_min, uint32_t seed, float gain, float* out) {
+  float min_footprint = 1e30f;
+  for (int i = 0; i < n; ++i) {
+    out[i] = 0.0f;
+    min_footprint = std::min(min_footprint, footprint[i]);
+  }
+  float amplitude = 1.0f, norm = 0.0f, c = 1.0f, s = 0.0f;
   for (float w = wavelength_max; w >= wavelength_min; w *= 0.5f) {
     norm += amplitude;
-    const float weight = band_limit(w, footprint);
-    if (weight <= 0.0f) break;
+    if (band_limit(w, min_footprint) <= 0.0f) break;  // no lane resolves this octave
     const float inv = 1.0f / w;
-    const float rx = (c * x - s * y) * inv, ry = (s * x + c * y) * inv;
-    sum += amplitude * weight * gradient_noise(rx, ry, seed);
+    for (int i = 0; i < n; ++i) {
+      const float rx = (c * x[i] - s * y[i]) * inv, ry = (s * x[i] + c * y[i]) * inv;
+      out[i] += amplitude * band_limit(w, footprint[i]) * gradient_noise(rx, ry, seed);
+    }
     seed = mix32(seed + 0x68E31DA4U);
     amplitude *= gain;
-    const float nc = c * kRc - s * kRs;
-    s = s * kRc + c * kRs;
+    const float nc = c * 0.8f - s * 0.6f;
+    s = s * 0.8f + c * 0.6f;
     c = nc;
   }
-  return norm > 0.0f ? sum / norm : 0.0f;
+  const float inv_norm = norm > 0.0f ? 1.0f / norm : 0.0f;
+  for (int i = 0; i < n; ++i) out[i] *= inv_norm;
 }
 
-// Worley (cellular) noise: distance to the nearest feature point and its cell hash.
-struct Cell {
-  float f1;
-  uint32_t id;
-};
-Cell cellular(float x, float y, uint32_t seed) {
-  const int32_t ix = int32_t(std::floor(x)), iy = int32_t(std::floor(y));
-  Cell best{1e9f, 0};
-  for (int dy = -1; dy <= 1; ++dy)
-    for (int dx = -1; dx <= 1; ++dx) {
-      const uint32_t h = hash2(ix + dx, iy + dy, seed);
-      const float px = float(ix + dx) + float(h & 0xFFFF) / 65536.0f;
-      const float py = float(iy + dy) + float(h >> 16) / 65536.0f;
-      const float d = std::hypot(px - x, py - y);
-      if (d < best.f1) best = {d, h};
-    }
-  return best;
-}
-
-inline Rgbf lerp(const Rgbf& a, const Rgbf& b, float t) { return a + (b - a) * t; }
+inline float lerp(float a, float b, float t) { return a + (b - a) * t; }
 
 class ProceduralGround final : public GroundTexture {
  public:
@@ -109,71 +107,129 @@ class ProceduralGround final : public GroundTexture {
       : family_(family), inv_scale_(float(1.0 / scale)),
         seed_(mix32(uint32_t(seed) ^ mix32(uint32_t(seed >> 32) + 0x1234567U))) {}
 
-  Rgbf albedo(double xd, double yd, const Footprint& fp) const override {
-    const float x = float(xd) * inv_scale_, y = float(yd) * inv_scale_;
-    const float f = float(fp.width()) * inv_scale_;
+  void albedo(const GroundLookup& in, float* r, float* g, float* b) const override {
+    const int n = in.count;
+    float x[kLanes], y[kLanes], f[kLanes];
+    for (int i = 0; i < n; ++i) {
+      x[i] = in.x[i] * inv_scale_;
+      y[i] = in.y[i] * inv_scale_;
+      f[i] = in.width(i) * inv_scale_;
+    }
     switch (family_) {
-      case GroundFamily::kGrass: return grass(x, y, f);
-      case GroundFamily::kAsphalt: return asphalt(x, y, f);
-      case GroundFamily::kConcrete: return concrete(x, y, f);
-      case GroundFamily::kSoil: return soil(x, y, f);
-      case GroundFamily::kGravel: return gravel(x, y, f);
-      default: return Rgbf(0.3f, 0.3f, 0.3f);
+      case GroundFamily::kGrass: return grass(x, y, f, n, r, g, b);
+      case GroundFamily::kAsphalt: return asphalt(x, y, f, n, r, g, b);
+      case GroundFamily::kConcrete: return concrete(x, y, f, n, r, g, b);
+      case GroundFamily::kSoil: return soil(x, y, f, n, r, g, b);
+      default: return gravel(x, y, f, n, r, g, b);
     }
   }
 
  private:
-  Rgbf grass(float x, float y, float f) const {
-    const float patches = fbm(x, y, 12.0f, 1.5f, f, seed_);           // dry and lush areas
-    const float detail = fbm(x + 311.0f, y - 97.0f, 0.8f, 0.01f, f, seed_ ^ 0xA5A5U, 0.6f);
-    const Rgbf lush(0.055f, 0.110f, 0.030f), dry(0.150f, 0.140f, 0.060f);
-    Rgbf c = lerp(lush, dry, std::clamp(0.45f + 0.9f * patches, 0.0f, 1.0f));
-    return c * (1.0f + 0.55f * detail);
+  static void offset(const float* v, float d, int n, float* out) {
+    for (int i = 0; i < n; ++i) out[i] = v[i] + d;
   }
-  Rgbf asphalt(float x, float y, float f) const {
-    const float stains = fbm(x, y, 10.0f, 0.5f, f, seed_);
-    const float grain = fbm(x, y, 0.04f, 0.004f, f, seed_ ^ 0x5EEDU, 0.8f);
-    const Rgbf base(0.075f, 0.075f, 0.080f);
-    return base * (1.0f + 0.25f * stains) * (1.0f + 0.6f * grain);
+
+  void grass(const float* x, const float* y, const float* f, int n, float* r, float* g, float* b) const {
+    float patches[kLanes], detail[kLanes], xo[kLanes], yo[kLanes];
+    fbm(x, y, f, n, 12.0f, 1.5f, seed_, 0.5f, patches);  // lush and dry areas
+    offset(x, 311.0f, n, xo);
+    offset(y, -97.0f, n, yo);
+    fbm(xo, yo, f, n, 0.8f, 0.01f, seed_ ^ 0xA5A5U, 0.6f, detail);  // tufts and blades
+    for (int i = 0; i < n; ++i) {
+      const float t = std::clamp(0.45f + 0.9f * patches[i], 0.0f, 1.0f);
+      const float k = 1.0f + 0.55f * detail[i];
+      r[i] = lerp(0.055f, 0.150f, t) * k;
+      g[i] = lerp(0.110f, 0.140f, t) * k;
+      b[i] = lerp(0.030f, 0.060f, t) * k;
+    }
   }
-  Rgbf concrete(float x, float y, float f) const {
-    // Slabs 4 m x 3 m with joints, each slab its own shade.
-    constexpr float kSlabX = 4.0f, kSlabY = 3.0f, kJointWidth = 0.012f;
-    const float sx = std::floor(x / kSlabX), sy = std::floor(y / kSlabY);
-    const float slab_shade = 0.92f + 0.16f * hash_unit(int32_t(sx), int32_t(sy), seed_);
-    const float stains = fbm(x, y, 6.0f, 0.2f, f, seed_ ^ 0xC0FFEEU);
-    const float grain = fbm(x, y, 0.05f, 0.003f, f, seed_ ^ 0xBEEFU, 0.7f);
-    const Rgbf base(0.42f, 0.41f, 0.38f);
-    Rgbf c = base * slab_shade * (1.0f + 0.18f * stains) * (1.0f + 0.25f * grain);
-    // Joint coverage, area-filtered over the footprint.
-    const float dx = std::abs(x - (sx + 0.5f) * kSlabX) - 0.5f * kSlabX;
-    const float dy = std::abs(y - (sy + 0.5f) * kSlabY) - 0.5f * kSlabY;
-    const float d = std::min(std::abs(dx), std::abs(dy));
-    const float half = 0.5f * std::max(f, kJointWidth);
-    const float coverage = std::clamp((half - d) / half, 0.0f, 1.0f) * std::min(1.0f, kJointWidth / std::max(f, 1e-6f));
-    return lerp(c, c * 0.35f, coverage);
+
+  void asphalt(const float* x, const float* y, const float* f, int n, float* r, float* g, float* b) const {
+    float stains[kLanes], grain[kLanes];
+    fbm(x, y, f, n, 10.0f, 0.5f, seed_, 0.5f, stains);
+    fbm(x, y, f, n, 0.04f, 0.004f, seed_ ^ 0x5EEDU, 0.8f, grain);  // aggregate
+    for (int i = 0; i < n; ++i) {
+      const float k = (1.0f + 0.25f * stains[i]) * (1.0f + 0.6f * grain[i]);
+      r[i] = 0.075f * k;
+      g[i] = 0.075f * k;
+      b[i] = 0.080f * k;
+    }
   }
-  Rgbf soil(float x, float y, float f) const {
-    const float moisture = fbm(x, y, 15.0f, 1.0f, f, seed_);
-    const float clods = fbm(x, y, 0.6f, 0.005f, f, seed_ ^ 0x50F7U, 0.65f);
-    const Rgbf dry(0.22f, 0.16f, 0.105f), wet(0.11f, 0.075f, 0.05f);
-    Rgbf c = lerp(dry, wet, std::clamp(0.4f + 0.8f * moisture, 0.0f, 1.0f));
-    return c * (1.0f + 0.5f * clods);
+
+  void concrete(const float* x, const float* y, const float* f, int n, float* r, float* g, float* b) const {
+    // Slabs 4 m x 3 m with 12 mm joints, each slab its own shade.
+    constexpr float kSlabX = 4.0f, kSlabY = 3.0f, kJoint = 0.012f;
+    float stains[kLanes], grain[kLanes];
+    fbm(x, y, f, n, 6.0f, 0.2f, seed_ ^ 0xC0FFEEU, 0.5f, stains);
+    fbm(x, y, f, n, 0.05f, 0.003f, seed_ ^ 0xBEEFU, 0.7f, grain);
+    for (int i = 0; i < n; ++i) {
+      float fx, fy;
+      const int32_t sx = floor_split(x[i] / kSlabX, fx), sy = floor_split(y[i] / kSlabY, fy);
+      const float shade = 0.92f + 0.16f * hash_unit(sx, sy, seed_);
+      const float k = shade * (1.0f + 0.18f * stains[i]) * (1.0f + 0.25f * grain[i]);
+      // Distance to the nearest joint, and the joint's share of the footprint.
+      const float d = std::min(std::min(fx, 1.0f - fx) * kSlabX, std::min(fy, 1.0f - fy) * kSlabY);
+      const float half = 0.5f * std::max(f[i], kJoint);
+      const float coverage = std::clamp((half - d) / half, 0.0f, 1.0f) * std::min(1.0f, kJoint / std::max(f[i], 1e-6f));
+      const float joint = 1.0f - 0.65f * coverage;
+      r[i] = 0.42f * k * joint;
+      g[i] = 0.41f * k * joint;
+      b[i] = 0.38f * k * joint;
+    }
   }
-  Rgbf gravel(float x, float y, float f) const {
+
+  void soil(const float* x, const float* y, const float* f, int n, float* r, float* g, float* b) const {
+    float moisture[kLanes], clods[kLanes];
+    fbm(x, y, f, n, 15.0f, 1.0f, seed_, 0.5f, moisture);
+    fbm(x, y, f, n, 0.6f, 0.005f, seed_ ^ 0x50F7U, 0.65f, clods);
+    for (int i = 0; i < n; ++i) {
+      const float t = std::clamp(0.4f + 0.8f * moisture[i], 0.0f, 1.0f);
+      const float k = 1.0f + 0.5f * clods[i];
+      r[i] = lerp(0.22f, 0.11f, t) * k;
+      g[i] = lerp(0.16f, 0.075f, t) * k;
+      b[i] = lerp(0.105f, 0.05f, t) * k;
+    }
+  }
+
+  void gravel(const float* x, const float* y, const float* f, int n, float* r, float* g, float* b) const {
     constexpr float kStone = 0.03f;  // metres
-    const float tint = fbm(x, y, 8.0f, 1.0f, f, seed_);
-    const Rgbf mean(0.26f, 0.25f, 0.23f);
-    if (f > 1.5f * kStone) return mean * (1.0f + 0.2f * tint);
-    const Cell c = cellular(x / kStone, y / kStone, seed_ ^ 0x6A7EU);
-    const float shade = 0.6f + 0.8f * float(c.id & 0xFF) / 255.0f;
-    const float warm = float((c.id >> 8) & 0xFF) / 255.0f;
-    Rgbf stone = Rgbf(0.25f + 0.05f * warm, 0.245f + 0.02f * warm, 0.235f - 0.03f * warm) * shade;
-    const float gap = std::clamp((c.f1 - 0.55f) * 4.0f, 0.0f, 1.0f);
-    Rgbf detail = lerp(stone, Rgbf(0.06f, 0.055f, 0.05f), gap) * (1.0f + 0.2f * tint);
-    // Blend toward the mean as the stones approach the sampling limit.
-    const float resolved = band_limit(kStone, f);
-    return lerp(mean * (1.0f + 0.2f * tint), detail, resolved);
+    float tint[kLanes];
+    fbm(x, y, f, n, 8.0f, 1.0f, seed_, 0.5f, tint);
+    for (int i = 0; i < n; ++i) {
+      const float k = 1.0f + 0.2f * tint[i];
+      float mr = 0.26f * k, mg = 0.25f * k, mb = 0.23f * k;
+      const float resolved = band_limit(kStone, f[i]);
+      if (resolved > 0.0f) {
+        // Worley cells: the nearest stone centre decides the stone's shade.
+        float tx, ty;
+        const int32_t ix = floor_split(x[i] / kStone, tx), iy = floor_split(y[i] / kStone, ty);
+        float best = 1e9f;
+        uint32_t id = 0;
+        for (int dy = -1; dy <= 1; ++dy)
+          for (int dx = -1; dx <= 1; ++dx) {
+            const uint32_t h = lattice_hash(ix + dx, iy + dy, seed_ ^ 0x6A7EU);
+            const float px = float(dx) + float(h & 0xFFFF) / 65536.0f - tx;
+            const float py = float(dy) + float(h >> 16) / 65536.0f - ty;
+            const float d2 = px * px + py * py;
+            if (d2 < best) {
+              best = d2;
+              id = h;
+            }
+          }
+        const float shade = 0.6f + 0.8f * float(mix32(id) & 0xFF) / 255.0f;
+        const float warm = float((mix32(id) >> 8) & 0xFF) / 255.0f;
+        const float gap = std::clamp((std::sqrt(best) - 0.55f) * 4.0f, 0.0f, 1.0f);
+        const float sr = lerp((0.25f + 0.05f * warm) * shade, 0.06f, gap) * k;
+        const float sg = lerp((0.245f + 0.02f * warm) * shade, 0.055f, gap) * k;
+        const float sb = lerp((0.235f - 0.03f * warm) * shade, 0.05f, gap) * k;
+        mr = lerp(mr, sr, resolved);
+        mg = lerp(mg, sg, resolved);
+        mb = lerp(mb, sb, resolved);
+      }
+      r[i] = mr;
+      g[i] = mg;
+      b[i] = mb;
+    }
   }
 
   GroundFamily family_;
@@ -183,11 +239,17 @@ class ProceduralGround final : public GroundTexture {
 
 class UniformGround final : public GroundTexture {
  public:
-  explicit UniformGround(const Eigen::Vector3d& albedo) : albedo_(albedo.cast<float>().array()) {}
-  Rgbf albedo(double, double, const Footprint&) const override { return albedo_; }
+  explicit UniformGround(const Eigen::Vector3d& albedo) : albedo_(albedo.cast<float>()) {}
+  void albedo(const GroundLookup& in, float* r, float* g, float* b) const override {
+    for (int i = 0; i < in.count; ++i) {
+      r[i] = albedo_.x();
+      g[i] = albedo_.y();
+      b[i] = albedo_.z();
+    }
+  }
 
  private:
-  Rgbf albedo_;
+  Eigen::Vector3f albedo_;
 };
 
 // An image laid on the ground at a real-world scale, repeated; lookups go
@@ -211,24 +273,28 @@ class ImageGround final : public GroundTexture {
       throw std::runtime_error(path + ": not usable as a texture: " + system_->geterror());
   }
 
-  Rgbf albedo(double x, double y, const Footprint& fp) const override {
+  void albedo(const GroundLookup& in, float* r, float* g, float* b) const override {
     OIIO::TextureOpt opt;
     opt.swrap = opt.twrap = OIIO::TextureOpt::WrapPeriodic;
     opt.mipmode = OIIO::TextureOpt::MipModeTrilinear;
     opt.interpmode = OIIO::TextureOpt::InterpBilinear;
-    const float s = float(x / width_m_), t = float(-y / height_m_);
-    const float dsdx = float(fp.dx.x() / width_m_), dtdx = float(-fp.dx.y() / height_m_);
-    const float dsdy = float(fp.dy.x() / width_m_), dtdy = float(-fp.dy.y() / height_m_);
-    float rgb[3] = {0, 0, 0};
     OIIO::TextureSystem::Perthread* thread_info = system_->get_perthread_info();
-
-    if (!system_->texture(handle_, thread_info, opt, s, t, dsdx, dtdx, dsdy, dtdy, 3, rgb))
-      return Rgbf(0.0f, 0.0f, 0.0f);
     // Image files hold sRGB-encoded values; the renderer works in linear light.
     auto linear = [](float v) {
       return v <= 0.04045f ? v / 12.92f : std::pow((v + 0.055f) / 1.055f, 2.4f);
     };
-    return Rgbf(linear(rgb[0]), linear(rgb[1]), linear(rgb[2]));
+    const float inv_w = float(1.0 / width_m_), inv_h = float(1.0 / height_m_);
+    for (int i = 0; i < in.count; ++i) {
+      float rgb[3] = {0, 0, 0};
+      // Image rows run down the image while world y runs north: t = -y.
+      if (!system_->texture(handle_, thread_info, opt, in.x[i] * inv_w, -in.y[i] * inv_h,
+                            in.dxx[i] * inv_w, -in.dxy[i] * inv_h, in.dyx[i] * inv_w,
+                            -in.dyy[i] * inv_h, 3, rgb))
+        rgb[0] = rgb[1] = rgb[2] = 0.0f;
+      r[i] = linear(rgb[0]);
+      g[i] = linear(rgb[1]);
+      b[i] = linear(rgb[2]);
+    }
   }
 
  private:
@@ -264,6 +330,22 @@ const char* ground_family_name(GroundFamily family) {
     case GroundFamily::kImage: return "image";
   }
   return "grass";
+}
+
+float GroundLookup::width(int i) const {
+  return std::sqrt(std::max(dxx[i] * dxx[i] + dxy[i] * dxy[i], dyx[i] * dyx[i] + dyy[i] * dyy[i]));
+}
+
+Eigen::Array3f GroundTexture::albedo_at(double x, double y, double footprint_m) const {
+  GroundLookup one;
+  one.count = 1;
+  one.x[0] = float(x);
+  one.y[0] = float(y);
+  one.dxx[0] = one.dyy[0] = float(footprint_m);
+  one.dxy[0] = one.dyx[0] = 0.0f;
+  float r, g, b;
+  albedo(one, &r, &g, &b);
+  return Eigen::Array3f(r, g, b);
 }
 
 std::unique_ptr<GroundTexture> make_ground_texture(const GroundTextureSpec& spec, uint64_t seed) {

@@ -24,18 +24,28 @@ struct GroundTextureSpec {
   double scale = 1.0;                              // stretches procedural features
 };
 
-// Footprint vectors: the ground-plane offsets (metres) between neighbouring samples.
-struct Footprint {
-  Eigen::Vector2d dx = Eigen::Vector2d::Zero();
-  Eigen::Vector2d dy = Eigen::Vector2d::Zero();
-  double width() const { return std::max(dx.norm(), dy.norm()); }
+// Up to kMaxGroundLanes ground points looked up together (structure of arrays),
+// so that the procedural noise runs in SIMD lanes.
+constexpr int kMaxGroundLanes = 16;
+
+struct GroundLookup {
+  int count = 0;
+  float x[kMaxGroundLanes];        // world position, metres
+  float y[kMaxGroundLanes];
+  // Footprint: ground-plane offsets (metres) to the neighbouring pixel in
+  // image x (dxx, dxy) and image y (dyx, dyy).
+  float dxx[kMaxGroundLanes], dxy[kMaxGroundLanes];
+  float dyx[kMaxGroundLanes], dyy[kMaxGroundLanes];
+  float width(int i) const;        // the larger footprint side
 };
 
 class GroundTexture {
  public:
   virtual ~GroundTexture() = default;
-  // Linear RGB reflectance at world (x, y), filtered over the footprint.
-  virtual Eigen::Array3f albedo(double x, double y, const Footprint& footprint) const = 0;
+  // Linear RGB reflectance at each point, filtered over its footprint.
+  virtual void albedo(const GroundLookup& in, float* r, float* g, float* b) const = 0;
+  // One point (tests, tools): the same filtering as the batched call.
+  Eigen::Array3f albedo_at(double x, double y, double footprint_m) const;
 };
 
 // Throws std::runtime_error (naming the image file) if an image cannot be read.

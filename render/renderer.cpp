@@ -16,8 +16,8 @@ namespace {
 constexpr int kPacket = 16;  // 4 x 4 pixels per rtcIntersect16 packet
 
 // Maps a uniform number to the tent filter on [-1, 1] (inverse CDF).
-inline double tent_offset(double u) {
-  return u < 0.5 ? std::sqrt(2.0 * u) - 1.0 : 1.0 - std::sqrt(2.0 - 2.0 * u);
+inline float tent_offset(float u) {
+  return u < 0.5f ? std::sqrt(2.0f * u) - 1.0f : 1.0f - std::sqrt(2.0f - 2.0f * u);
 }
 
 // Orthonormal basis around a unit vector (Frisvad / Duff et al.).
@@ -79,30 +79,72 @@ LinearImage FrameRenderer::render(int frame) const {
   return image;
 }
 
+namespace {
+
+// Unit circle at 1024 angles: the sun-disc sample's azimuth is quantised to
+// 0.35 deg, far below anything a shadow edge can show, and needs no sincos.
+struct CircleTable {
+  static constexpr int kSize = 1024;
+  float cos_[kSize], sin_[kSize];
+  CircleTable() {
+    for (int i = 0; i < kSize; ++i) {
+      cos_[i] = float(std::cos(2.0 * M_PI * (i + 0.5) / kSize));
+      sin_[i] = float(std::sin(2.0 * M_PI * (i + 0.5) / kSize));
+    }
+  }
+};
+
+inline float dot3(const float* a, const float* b) { return a[0] * b[0] + a[1] * b[1] + a[2] * b[2]; }
+
+}  // namespace
+
 void FrameRenderer::render_tile(int frame, const PinholeCamera& cam, int x0, int y0, int x1, int y1,
                                 LinearImage& image) const {
+  static const CircleTable circle;
   const SceneDescription& d = scene_.description();
   const int spp = std::max(1, d.render.samples_per_pixel);
   const int strata = int(std::lround(std::sqrt(double(spp))));
   const bool stratified = strata * strata == spp;
-  const double radius = d.render.filter_radius_px;
-  // Texture footprint of one sample: the pixel footprint over sqrt(spp).
-  const double sample_spacing = 1.0 / std::sqrt(double(spp));
-  const double pixel_from_sample = 1.0 / sample_spacing;
+  const float inv_strata = 1.0f / float(strata);
+  const float radius = float(d.render.filter_radius_px);
+  // A sample's texture footprint is the pixel's over sqrt(spp).
+  const float sample_spacing = float(1.0 / std::sqrt(double(spp)));
   const int width = image.width;
 
-  const Eigen::Vector3d origin = cam.pose().position_world;
-  const Eigen::Vector3d ddu = cam.ray_direction_du(), ddv = cam.ray_direction_dv();
-  const Eigen::Vector3d sun = sky_.sun_direction_world;
-  Eigen::Vector3d sun_t, sun_b;
-  basis(sun, sun_t, sun_b);
-  const double cos_sun_radius = std::cos(sky_.sun_angular_radius_deg * M_PI / 180.0);
+  // Per-frame constants in float: the per-sample work runs in float lanes.
+  const Eigen::Vector3d origin_d = cam.pose().position_world;
+  const float origin[3] = {float(origin_d.x()), float(origin_d.y()), float(origin_d.z())};
+  const Eigen::Matrix3d& rot = cam.pose().world_from_cam;
+  float axis[3][3];  // camera x, y, z axes in world
+  for (int c = 0; c < 3; ++c)
+    for (int r = 0; r < 3; ++r) axis[c][r] = float(rot(r, c));
+  const float inv_f = float(1.0 / cam.focal_px());
+  const float cx = float(d.camera.cx()), cy = float(d.camera.cy());
+  const float ddu[3] = {axis[0][0] * inv_f, axis[0][1] * inv_f, axis[0][2] * inv_f};
+  const float ddv[3] = {axis[1][0] * inv_f, axis[1][1] * inv_f, axis[1][2] * inv_f};
+
+  const Eigen::Vector3d sun_d = sky_.sun_direction_world;
+  Eigen::Vector3d sun_t_d, sun_b_d;
+  basis(sun_d, sun_t_d, sun_b_d);
+  const float sun[3] = {float(sun_d.x()), float(sun_d.y()), float(sun_d.z())};
+  const float sun_t[3] = {float(sun_t_d.x()), float(sun_t_d.y()), float(sun_t_d.z())};
+  const float sun_b[3] = {float(sun_b_d.x()), float(sun_b_d.y()), float(sun_b_d.z())};
+  const float one_minus_cos_sun_radius = float(1.0 - std::cos(sky_.sun_angular_radius_deg * M_PI / 180.0));
   const bool sun_up = sky_.sun_elevation_deg > 0.0 && luminance(sky_.sun_normal_lux) > 0.0;
   const bool shadows = d.lighting.shadows && sun_up;
+  // Lambertian: radiance = albedo/pi * E; the exposure gain folds in here.
+  float sun_light[3], sky_light[3];
+  for (int c = 0; c < 3; ++c) {
+    sun_light[c] = sun_up ? float(sky_.sun_normal_lux[c] * gain_[c] / M_PI) : 0.0f;
+    sky_light[c] = float(sky_.sky_horizontal_lux[c] * gain_[c] / M_PI);
+  }
 
-  const Eigen::Matrix3d marker_from_world = scene_.world_from_marker_rotation().transpose();
+  const Eigen::Matrix3d marker_from_world_d = scene_.world_from_marker_rotation().transpose();
   const Eigen::Vector3d marker_centre = scene_.marker_centre_world();
-  const double inv_marker_size = 1.0 / d.marker.size_m;
+  const float marker_scale = float(1.0 / d.marker.size_m);
+  const float mcos = float(marker_from_world_d(0, 0)), msin = float(marker_from_world_d(0, 1));
+  const float mx = float(marker_centre.x()), my = float(marker_centre.y());
+  const unsigned marker_geom = scene_.marker_geometry(), boxes_geom = scene_.boxes_geometry();
   const float inf = std::numeric_limits<float>::infinity();
 
   RTCIntersectContext primary_context;
@@ -116,19 +158,21 @@ void FrameRenderer::render_tile(int frame, const PinholeCamera& cam, int x0, int
   alignas(64) RTCRay16 shadow;
   alignas(64) int valid[kPacket];
   alignas(64) int shadow_valid[kPacket];
-  Eigen::Vector3d direction[kPacket];
-  Rgb direct_weight[kPacket];  // albedo/pi * cos(sun): multiplied by visibility
-  Rgb ambient[kPacket];        // sky-lit part, or the sky itself on a miss
+  float disc_u[kPacket], disc_v[kPacket];
+  float albedo[3][kPacket], cos_sun[kPacket], sky_rgb[3][kPacket];
+  bool missed[kPacket];
+  GroundLookup lookup;
+  int lookup_lane[kPacket];
 
   for (int py = y0; py < y1; py += 4)
     for (int px = x0; px < x1; px += 4) {
-      Rgb sum[kPacket];
-      for (auto& s : sum) s = Rgb::Zero();
+      float sum[3][kPacket] = {};
       // Ground reflectance is filtered over the whole pixel footprint, so it is
       // looked up once per pixel, at its first sample that lands on the ground.
-      Rgb ground_albedo[kPacket];
-      bool have_ground_albedo[kPacket] = {};
+      float ground[3][kPacket];
+      bool have_ground[kPacket] = {};
       for (int s = 0; s < spp; ++s) {
+        const float stratum_x = float(s % strata), stratum_y = float(s / strata);
         for (int k = 0; k < kPacket; ++k) {
           const int x = px + (k & 3), y = py + (k >> 2);
           valid[k] = (x < x1 && y < y1) ? -1 : 0;
@@ -138,110 +182,133 @@ void FrameRenderer::render_tile(int frame, const PinholeCamera& cam, int x0, int
           const uint32_t pixel = uint32_t(y) * uint32_t(width) + uint32_t(x);
           const auto r = philox_uniform4(d.seed, RandomStream::kPixelSample, uint32_t(frame), pixel,
                                          uint32_t(s));
-          const double jx = stratified ? ((s % strata) + r[0]) / strata : r[0];
-          const double jy = stratified ? ((s / strata) + r[1]) / strata : r[1];
-          const double u = x + radius * tent_offset(jx), v = y + radius * tent_offset(jy);
-          direction[k] = cam.ray_direction(u, v);
-          primary.ray.org_x[k] = float(origin.x());
-          primary.ray.org_y[k] = float(origin.y());
-          primary.ray.org_z[k] = float(origin.z());
-          primary.ray.dir_x[k] = float(direction[k].x());
-          primary.ray.dir_y[k] = float(direction[k].y());
-          primary.ray.dir_z[k] = float(direction[k].z());
+          const float jx = stratified ? (stratum_x + float(r[0])) * inv_strata : float(r[0]);
+          const float jy = stratified ? (stratum_y + float(r[1])) * inv_strata : float(r[1]);
+          const float u = float(x) + radius * tent_offset(jx);
+          const float v = float(y) + radius * tent_offset(jy);
+          const float dcx = (u - cx) * inv_f, dcy = (v - cy) * inv_f;
+          primary.ray.org_x[k] = origin[0];
+          primary.ray.org_y[k] = origin[1];
+          primary.ray.org_z[k] = origin[2];
+          primary.ray.dir_x[k] = axis[0][0] * dcx + axis[1][0] * dcy + axis[2][0];
+          primary.ray.dir_y[k] = axis[0][1] * dcx + axis[1][1] * dcy + axis[2][1];
+          primary.ray.dir_z[k] = axis[0][2] * dcx + axis[1][2] * dcy + axis[2][2];
           primary.ray.tnear[k] = 0.0f;
           primary.ray.tfar[k] = inf;
           primary.ray.time[k] = 0.0f;
           primary.ray.mask[k] = 0xFFFFFFFFu;
           primary.ray.id[k] = unsigned(k);
           primary.ray.flags[k] = 0;
-          // The sun-disc sample for this pixel sample, kept for the shading pass.
-          shadow.dir_x[k] = float(r[2]);
-          shadow.dir_y[k] = float(r[3]);
+          disc_u[k] = float(r[2]);
+          disc_v[k] = float(r[3]);
         }
         rtcIntersect16(valid, scene_.handle(), &primary_context, &primary);
 
+        // Geometry and reflectance of every hit.
+        lookup.count = 0;
         for (int k = 0; k < kPacket; ++k) {
+          missed[k] = true;
           if (!valid[k]) continue;
           const unsigned geom = primary.hit.geomID[k];
+          const float dir[3] = {primary.ray.dir_x[k], primary.ray.dir_y[k], primary.ray.dir_z[k]};
           if (geom == RTC_INVALID_GEOMETRY_ID) {
-            direct_weight[k] = Rgb::Zero();
-            ambient[k] = sky_.sky_radiance(direction[k]);
+            const Rgb sky = sky_.sky_radiance(Eigen::Vector3d(dir[0], dir[1], dir[2])) * gain_;
+            for (int c = 0; c < 3; ++c) sky_rgb[c][k] = float(sky[c]);
             continue;
           }
-          const double t = primary.ray.tfar[k];
-          const Eigen::Vector3d& dir = direction[k];
-          const Eigen::Vector3d p = origin + t * dir;
-          Eigen::Vector3d n(primary.hit.Ng_x[k], primary.hit.Ng_y[k], primary.hit.Ng_z[k]);
-          n.normalize();
-          if (n.dot(dir) > 0.0) n = -n;
-          // Ray differentials on the hit's tangent plane.
-          const double n_dot_d = n.dot(dir);
-          const Eigen::Vector3d dpdu = t * (ddu - (n.dot(ddu) / n_dot_d) * dir) * sample_spacing;
-          const Eigen::Vector3d dpdv = t * (ddv - (n.dot(ddv) / n_dot_d) * dir) * sample_spacing;
-
-          Rgb albedo;
-          if (geom == scene_.marker_geometry()) {
-            const Eigen::Vector3d local = marker_from_world * (p - marker_centre) * inv_marker_size;
-            const Eigen::Vector3d fu = marker_from_world * dpdu * inv_marker_size;
-            const Eigen::Vector3d fv = marker_from_world * dpdv * inv_marker_size;
-            albedo = Rgb::Constant(scene_.marker_pattern().filtered_albedo(
-                local.x(), local.y(), fu.x(), fu.y(), fv.x(), fv.y()));
-          } else if (geom == scene_.boxes_geometry()) {
-            albedo = d.boxes[primary.hit.primID[k] / 6].albedo.array();
+          missed[k] = false;
+          const float t = primary.ray.tfar[k];
+          float n[3] = {primary.hit.Ng_x[k], primary.hit.Ng_y[k], primary.hit.Ng_z[k]};
+          const float inv_len = 1.0f / std::sqrt(dot3(n, n));
+          const float flip = dot3(n, dir) > 0.0f ? -inv_len : inv_len;
+          for (float& component : n) component *= flip;
+          const float inv_n_dot_d = 1.0f / dot3(n, dir);
+          const float p[3] = {origin[0] + t * dir[0], origin[1] + t * dir[1], origin[2] + t * dir[2]};
+          // Ray differentials on the hit's tangent plane, per sample spacing.
+          const float ku = dot3(n, ddu) * inv_n_dot_d, kv = dot3(n, ddv) * inv_n_dot_d;
+          float dpdu[3], dpdv[3];
+          for (int c = 0; c < 3; ++c) {
+            dpdu[c] = t * (ddu[c] - ku * dir[c]) * sample_spacing;
+            dpdv[c] = t * (ddv[c] - kv * dir[c]) * sample_spacing;
+          }
+          cos_sun[k] = dot3(n, sun);
+          if (geom == marker_geom) {
+            // Sheet coordinates in units of W (the sheet lies flat at z = 0).
+            auto to_sheet_x = [&](float wx, float wy) { return (mcos * wx + msin * wy) * marker_scale; };
+            auto to_sheet_y = [&](float wx, float wy) { return (-msin * wx + mcos * wy) * marker_scale; };
+            const float lx = to_sheet_x(p[0] - mx, p[1] - my), ly = to_sheet_y(p[0] - mx, p[1] - my);
+            const float a = float(scene_.marker_pattern().filtered_albedo(
+                lx, ly, to_sheet_x(dpdu[0], dpdu[1]), to_sheet_y(dpdu[0], dpdu[1]),
+                to_sheet_x(dpdv[0], dpdv[1]), to_sheet_y(dpdv[0], dpdv[1])));
+            albedo[0][k] = albedo[1][k] = albedo[2][k] = a;
+          } else if (geom == boxes_geom) {
+            const Eigen::Vector3d& a = d.boxes[primary.hit.primID[k] / 6].albedo;
+            for (int c = 0; c < 3; ++c) albedo[c][k] = float(a[c]);
+          } else if (!have_ground[k]) {
+            const int i = lookup.count++;
+            const float scale = 1.0f / sample_spacing;  // back to the pixel footprint
+            lookup.x[i] = p[0];
+            lookup.y[i] = p[1];
+            lookup.dxx[i] = dpdu[0] * scale;
+            lookup.dxy[i] = dpdu[1] * scale;
+            lookup.dyx[i] = dpdv[0] * scale;
+            lookup.dyy[i] = dpdv[1] * scale;
+            lookup_lane[i] = k;
+            have_ground[k] = true;
           } else {
-            if (!have_ground_albedo[k]) {
-              Footprint fp;
-              fp.dx = dpdu.head<2>() * pixel_from_sample;
-              fp.dy = dpdv.head<2>() * pixel_from_sample;
-              ground_albedo[k] = scene_.ground_texture().albedo(p.x(), p.y(), fp).cast<double>();
-              have_ground_albedo[k] = true;
-            }
-            albedo = ground_albedo[k];
+            for (int c = 0; c < 3; ++c) albedo[c][k] = ground[c][k];
           }
-          const Rgb diffuse = albedo * (1.0 / M_PI);
-          ambient[k] = diffuse * sky_.sky_horizontal_lux;
-          const double cos_sun = n.dot(sun);
-          if (!sun_up || cos_sun <= 0.0) {
-            direct_weight[k] = Rgb::Zero();
-            continue;
+          if (shadows && cos_sun[k] > 0.0f) {
+            // A direction inside the sun's disc (uniform over the cone).
+            const float cos_a = 1.0f - disc_u[k] * one_minus_cos_sun_radius;
+            const float sin_a = std::sqrt(std::max(0.0f, 1.0f - cos_a * cos_a));
+            const int j = std::min(int(disc_v[k] * CircleTable::kSize), CircleTable::kSize - 1);
+            const float cp = circle.cos_[j] * sin_a, sp = circle.sin_[j] * sin_a;
+            const float eps = 1e-4f * std::max(1.0f, t);
+            shadow.org_x[k] = p[0] + eps * n[0];
+            shadow.org_y[k] = p[1] + eps * n[1];
+            shadow.org_z[k] = p[2] + eps * n[2];
+            shadow.dir_x[k] = cos_a * sun[0] + cp * sun_t[0] + sp * sun_b[0];
+            shadow.dir_y[k] = cos_a * sun[1] + cp * sun_t[1] + sp * sun_b[1];
+            shadow.dir_z[k] = cos_a * sun[2] + cp * sun_t[2] + sp * sun_b[2];
+            shadow.tnear[k] = 0.0f;
+            shadow.tfar[k] = inf;
+            shadow.time[k] = 0.0f;
+            shadow.mask[k] = 0xFFFFFFFFu;
+            shadow.id[k] = unsigned(k);
+            shadow.flags[k] = 0;
+            shadow_valid[k] = -1;
           }
-          direct_weight[k] = diffuse * sky_.sun_normal_lux * cos_sun;
-          if (!shadows) continue;
-          // A direction inside the sun's disc (uniform over the cone).
-          const double cos_a = 1.0 - double(shadow.dir_x[k]) * (1.0 - cos_sun_radius);
-          const double sin_a = std::sqrt(std::max(0.0, 1.0 - cos_a * cos_a));
-          float sin_phi, cos_phi;
-          ::sincosf(float(2.0 * M_PI) * shadow.dir_y[k], &sin_phi, &cos_phi);
-          const Eigen::Vector3d l = cos_a * sun + sin_a * (cos_phi * sun_t + sin_phi * sun_b);
-          const double eps = 1e-4 * std::max(1.0, t);
-          const Eigen::Vector3d o = p + eps * n;
-          shadow.org_x[k] = float(o.x());
-          shadow.org_y[k] = float(o.y());
-          shadow.org_z[k] = float(o.z());
-          shadow.dir_x[k] = float(l.x());
-          shadow.dir_y[k] = float(l.y());
-          shadow.dir_z[k] = float(l.z());
-          shadow.tnear[k] = 0.0f;
-          shadow.tfar[k] = inf;
-          shadow.time[k] = 0.0f;
-          shadow.mask[k] = 0xFFFFFFFFu;
-          shadow.id[k] = unsigned(k);
-          shadow.flags[k] = 0;
-          shadow_valid[k] = -1;
+        }
+        if (lookup.count > 0) {
+          float gr[kMaxGroundLanes], gg[kMaxGroundLanes], gb[kMaxGroundLanes];
+          scene_.ground_texture().albedo(lookup, gr, gg, gb);
+          for (int i = 0; i < lookup.count; ++i) {
+            const int k = lookup_lane[i];
+            albedo[0][k] = ground[0][k] = gr[i];
+            albedo[1][k] = ground[1][k] = gg[i];
+            albedo[2][k] = ground[2][k] = gb[i];
+          }
         }
         if (shadows) rtcOccluded16(shadow_valid, scene_.handle(), &shadow_context, &shadow);
 
         for (int k = 0; k < kPacket; ++k) {
           if (!valid[k]) continue;
-          const bool lit = !shadow_valid[k] || shadow.tfar[k] >= 0.0f;
-          sum[k] += ambient[k] + (lit ? direct_weight[k] : Rgb(Rgb::Zero()));
+          if (missed[k]) {
+            for (int c = 0; c < 3; ++c) sum[c][k] += sky_rgb[c][k];
+            continue;
+          }
+          const bool lit = shadows ? (shadow_valid[k] && shadow.tfar[k] >= 0.0f) : true;
+          const float direct = (lit && cos_sun[k] > 0.0f) ? cos_sun[k] : 0.0f;
+          for (int c = 0; c < 3; ++c)
+            sum[c][k] += albedo[c][k] * (sky_light[c] + direct * sun_light[c]);
         }
       }
+      const float inv_spp = 1.0f / float(spp);
       for (int k = 0; k < kPacket; ++k) {
-        if (!valid[k]) continue;
         const int x = px + (k & 3), y = py + (k >> 2);
-        const Rgb value = sum[k] * gain_ / double(spp);
-        for (int c = 0; c < 3; ++c) image.at(x, y, c) = float(value[c]);
+        if (x >= x1 || y >= y1) continue;
+        for (int c = 0; c < 3; ++c) image.at(x, y, c) = sum[c][k] * inv_spp;
       }
     }
 }
