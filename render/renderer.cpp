@@ -159,7 +159,8 @@ void FrameRenderer::render_tile(int frame, const PinholeCamera& cam, int x0, int
   alignas(64) int valid[kPacket];
   alignas(64) int shadow_valid[kPacket];
   float disc_u[kPacket], disc_v[kPacket];
-  float albedo[3][kPacket], cos_sun[kPacket], sky_rgb[3][kPacket];
+  float albedo[3][kPacket] = {}, cos_sun[kPacket], sky_rgb[3][kPacket] = {};
+  float hit_point[3][kPacket], dpdu[3][kPacket], dpdv[3][kPacket];
   bool missed[kPacket];
   GroundLookup lookup;
   int lookup_lane[kPacket];
@@ -173,12 +174,10 @@ void FrameRenderer::render_tile(int frame, const PinholeCamera& cam, int x0, int
       bool have_ground[kPacket] = {};
       for (int s = 0; s < spp; ++s) {
         const float stratum_x = float(s % strata), stratum_y = float(s / strata);
+        // Loop A: camera rays, every lane (invalid lanes are masked off).
         for (int k = 0; k < kPacket; ++k) {
           const int x = px + (k & 3), y = py + (k >> 2);
           valid[k] = (x < x1 && y < y1) ? -1 : 0;
-          shadow_valid[k] = 0;
-          primary.hit.geomID[k] = RTC_INVALID_GEOMETRY_ID;
-          if (!valid[k]) continue;
           const uint32_t pixel = uint32_t(y) * uint32_t(width) + uint32_t(x);
           const auto r = philox_uniform4(d.seed, RandomStream::kPixelSample, uint32_t(frame), pixel,
                                          uint32_t(s));
@@ -199,85 +198,89 @@ void FrameRenderer::render_tile(int frame, const PinholeCamera& cam, int x0, int
           primary.ray.mask[k] = 0xFFFFFFFFu;
           primary.ray.id[k] = unsigned(k);
           primary.ray.flags[k] = 0;
+          primary.hit.geomID[k] = RTC_INVALID_GEOMETRY_ID;
           disc_u[k] = float(r[2]);
           disc_v[k] = float(r[3]);
         }
         rtcIntersect16(valid, scene_.handle(), &primary_context, &primary);
 
-        // Geometry and reflectance of every hit.
-        lookup.count = 0;
+        // Loop B: hit geometry, footprints and shadow rays, branch-free over
+        // all lanes; lanes that missed compute garbage that is masked off.
         for (int k = 0; k < kPacket; ++k) {
-          missed[k] = true;
-          if (!valid[k]) continue;
-          const unsigned geom = primary.hit.geomID[k];
+          const bool hit = valid[k] && primary.hit.geomID[k] != RTC_INVALID_GEOMETRY_ID;
+          missed[k] = !hit;
+          const float t = hit ? primary.ray.tfar[k] : 1.0f;
           const float dir[3] = {primary.ray.dir_x[k], primary.ray.dir_y[k], primary.ray.dir_z[k]};
-          if (geom == RTC_INVALID_GEOMETRY_ID) {
-            const Rgb sky = sky_.sky_radiance(Eigen::Vector3d(dir[0], dir[1], dir[2])) * gain_;
-            for (int c = 0; c < 3; ++c) sky_rgb[c][k] = float(sky[c]);
-            continue;
-          }
-          missed[k] = false;
-          const float t = primary.ray.tfar[k];
-          float n[3] = {primary.hit.Ng_x[k], primary.hit.Ng_y[k], primary.hit.Ng_z[k]};
+          float n[3] = {primary.hit.Ng_x[k], primary.hit.Ng_y[k], hit ? primary.hit.Ng_z[k] : 1.0f};
           const float inv_len = 1.0f / std::sqrt(dot3(n, n));
           const float flip = dot3(n, dir) > 0.0f ? -inv_len : inv_len;
           for (float& component : n) component *= flip;
-          const float inv_n_dot_d = 1.0f / dot3(n, dir);
-          const float p[3] = {origin[0] + t * dir[0], origin[1] + t * dir[1], origin[2] + t * dir[2]};
+          const float n_dot_d = dot3(n, dir);
+          const float inv_n_dot_d = 1.0f / (n_dot_d != 0.0f ? n_dot_d : -1.0f);
+          for (int c = 0; c < 3; ++c) hit_point[c][k] = origin[c] + t * dir[c];
           // Ray differentials on the hit's tangent plane, per sample spacing.
           const float ku = dot3(n, ddu) * inv_n_dot_d, kv = dot3(n, ddv) * inv_n_dot_d;
-          float dpdu[3], dpdv[3];
           for (int c = 0; c < 3; ++c) {
-            dpdu[c] = t * (ddu[c] - ku * dir[c]) * sample_spacing;
-            dpdv[c] = t * (ddv[c] - kv * dir[c]) * sample_spacing;
+            dpdu[c][k] = t * (ddu[c] - ku * dir[c]) * sample_spacing;
+            dpdv[c][k] = t * (ddv[c] - kv * dir[c]) * sample_spacing;
           }
-          cos_sun[k] = dot3(n, sun);
-          if (geom == marker_geom) {
+          cos_sun[k] = hit ? std::max(dot3(n, sun), 0.0f) : 0.0f;
+          // A direction inside the sun's disc (uniform over the cone).
+          const float cos_a = 1.0f - disc_u[k] * one_minus_cos_sun_radius;
+          const float sin_a = std::sqrt(std::max(0.0f, 1.0f - cos_a * cos_a));
+          const int j = std::min(int(disc_v[k] * float(CircleTable::kSize)), CircleTable::kSize - 1);
+          const float cp = circle.cos_[j] * sin_a, sp = circle.sin_[j] * sin_a;
+          const float eps = 1e-4f * std::max(1.0f, t);
+          shadow.org_x[k] = hit_point[0][k] + eps * n[0];
+          shadow.org_y[k] = hit_point[1][k] + eps * n[1];
+          shadow.org_z[k] = hit_point[2][k] + eps * n[2];
+          shadow.dir_x[k] = cos_a * sun[0] + cp * sun_t[0] + sp * sun_b[0];
+          shadow.dir_y[k] = cos_a * sun[1] + cp * sun_t[1] + sp * sun_b[1];
+          shadow.dir_z[k] = cos_a * sun[2] + cp * sun_t[2] + sp * sun_b[2];
+          shadow.tnear[k] = 0.0f;
+          shadow.tfar[k] = inf;
+          shadow.time[k] = 0.0f;
+          shadow.mask[k] = 0xFFFFFFFFu;
+          shadow.id[k] = unsigned(k);
+          shadow.flags[k] = 0;
+          shadow_valid[k] = (shadows && cos_sun[k] > 0.0f) ? -1 : 0;
+        }
+
+        // Loop C: reflectance by material (the sky for rays that missed).
+        lookup.count = 0;
+        for (int k = 0; k < kPacket; ++k) {
+          if (!valid[k]) continue;
+          const unsigned geom = primary.hit.geomID[k];
+          if (missed[k]) {
+            const Eigen::Vector3d dir(primary.ray.dir_x[k], primary.ray.dir_y[k], primary.ray.dir_z[k]);
+            const Rgb sky = sky_.sky_radiance(dir) * gain_;
+            for (int c = 0; c < 3; ++c) sky_rgb[c][k] = float(sky[c]);
+          } else if (geom == marker_geom) {
             // Sheet coordinates in units of W (the sheet lies flat at z = 0).
-            auto to_sheet_x = [&](float wx, float wy) { return (mcos * wx + msin * wy) * marker_scale; };
-            auto to_sheet_y = [&](float wx, float wy) { return (-msin * wx + mcos * wy) * marker_scale; };
-            const float lx = to_sheet_x(p[0] - mx, p[1] - my), ly = to_sheet_y(p[0] - mx, p[1] - my);
+            auto sheet_x = [&](float wx, float wy) { return (mcos * wx + msin * wy) * marker_scale; };
+            auto sheet_y = [&](float wx, float wy) { return (-msin * wx + mcos * wy) * marker_scale; };
+            const float ox = hit_point[0][k] - mx, oy = hit_point[1][k] - my;
             const float a = float(scene_.marker_pattern().filtered_albedo(
-                lx, ly, to_sheet_x(dpdu[0], dpdu[1]), to_sheet_y(dpdu[0], dpdu[1]),
-                to_sheet_x(dpdv[0], dpdv[1]), to_sheet_y(dpdv[0], dpdv[1])));
+                sheet_x(ox, oy), sheet_y(ox, oy), sheet_x(dpdu[0][k], dpdu[1][k]),
+                sheet_y(dpdu[0][k], dpdu[1][k]), sheet_x(dpdv[0][k], dpdv[1][k]),
+                sheet_y(dpdv[0][k], dpdv[1][k])));
             albedo[0][k] = albedo[1][k] = albedo[2][k] = a;
           } else if (geom == boxes_geom) {
             const Eigen::Vector3d& a = d.boxes[primary.hit.primID[k] / 6].albedo;
             for (int c = 0; c < 3; ++c) albedo[c][k] = float(a[c]);
-          } else if (!have_ground[k]) {
+          } else if (have_ground[k]) {
+            for (int c = 0; c < 3; ++c) albedo[c][k] = ground[c][k];
+          } else {
             const int i = lookup.count++;
             const float scale = 1.0f / sample_spacing;  // back to the pixel footprint
-            lookup.x[i] = p[0];
-            lookup.y[i] = p[1];
-            lookup.dxx[i] = dpdu[0] * scale;
-            lookup.dxy[i] = dpdu[1] * scale;
-            lookup.dyx[i] = dpdv[0] * scale;
-            lookup.dyy[i] = dpdv[1] * scale;
+            lookup.x[i] = hit_point[0][k];
+            lookup.y[i] = hit_point[1][k];
+            lookup.dxx[i] = dpdu[0][k] * scale;
+            lookup.dxy[i] = dpdu[1][k] * scale;
+            lookup.dyx[i] = dpdv[0][k] * scale;
+            lookup.dyy[i] = dpdv[1][k] * scale;
             lookup_lane[i] = k;
             have_ground[k] = true;
-          } else {
-            for (int c = 0; c < 3; ++c) albedo[c][k] = ground[c][k];
-          }
-          if (shadows && cos_sun[k] > 0.0f) {
-            // A direction inside the sun's disc (uniform over the cone).
-            const float cos_a = 1.0f - disc_u[k] * one_minus_cos_sun_radius;
-            const float sin_a = std::sqrt(std::max(0.0f, 1.0f - cos_a * cos_a));
-            const int j = std::min(int(disc_v[k] * CircleTable::kSize), CircleTable::kSize - 1);
-            const float cp = circle.cos_[j] * sin_a, sp = circle.sin_[j] * sin_a;
-            const float eps = 1e-4f * std::max(1.0f, t);
-            shadow.org_x[k] = p[0] + eps * n[0];
-            shadow.org_y[k] = p[1] + eps * n[1];
-            shadow.org_z[k] = p[2] + eps * n[2];
-            shadow.dir_x[k] = cos_a * sun[0] + cp * sun_t[0] + sp * sun_b[0];
-            shadow.dir_y[k] = cos_a * sun[1] + cp * sun_t[1] + sp * sun_b[1];
-            shadow.dir_z[k] = cos_a * sun[2] + cp * sun_t[2] + sp * sun_b[2];
-            shadow.tnear[k] = 0.0f;
-            shadow.tfar[k] = inf;
-            shadow.time[k] = 0.0f;
-            shadow.mask[k] = 0xFFFFFFFFu;
-            shadow.id[k] = unsigned(k);
-            shadow.flags[k] = 0;
-            shadow_valid[k] = -1;
           }
         }
         if (lookup.count > 0) {
@@ -292,16 +295,14 @@ void FrameRenderer::render_tile(int frame, const PinholeCamera& cam, int x0, int
         }
         if (shadows) rtcOccluded16(shadow_valid, scene_.handle(), &shadow_context, &shadow);
 
+        // Loop D: accumulate.
         for (int k = 0; k < kPacket; ++k) {
-          if (!valid[k]) continue;
-          if (missed[k]) {
-            for (int c = 0; c < 3; ++c) sum[c][k] += sky_rgb[c][k];
-            continue;
-          }
           const bool lit = shadows ? (shadow_valid[k] && shadow.tfar[k] >= 0.0f) : true;
-          const float direct = (lit && cos_sun[k] > 0.0f) ? cos_sun[k] : 0.0f;
-          for (int c = 0; c < 3; ++c)
-            sum[c][k] += albedo[c][k] * (sky_light[c] + direct * sun_light[c]);
+          const float direct = lit ? cos_sun[k] : 0.0f;
+          for (int c = 0; c < 3; ++c) {
+            const float surface = albedo[c][k] * (sky_light[c] + direct * sun_light[c]);
+            sum[c][k] += valid[k] ? (missed[k] ? sky_rgb[c][k] : surface) : 0.0f;
+          }
         }
       }
       const float inv_spp = 1.0f / float(spp);
