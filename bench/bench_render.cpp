@@ -3,11 +3,15 @@
 // raw Embree packet ray rate on the same scene as the floor.
 //
 //   build/bench/ldy_bench_render --benchmark_repetitions=5 --benchmark_report_aggregates_only=true
+//
+// BM_RenderCommand is the figure the renderer issue asks for (target 20 frames/s);
+// BM_PacketRays is Embree's own packet rate on the same frame, the floor.
 #include <filesystem>
 #include <limits>
 
 #include <benchmark/benchmark.h>
 #include <tbb/global_control.h>
+#include <tbb/parallel_for.h>
 
 #include "render/image_io.h"
 #include "render/ray_scene.h"
@@ -41,7 +45,7 @@ void BM_RenderFrame(benchmark::State& state) {
   }
   state.counters["frames/s"] = benchmark::Counter(double(state.iterations()), benchmark::Counter::kIsRate);
 }
-BENCHMARK(BM_RenderFrame)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK(BM_RenderFrame)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond)->UseRealTime()->MinTime(5.0);
 
 void BM_RenderAndWriteFrame(benchmark::State& state) {
   tbb::global_control threads(tbb::global_control::max_allowed_parallelism, 2);
@@ -62,52 +66,80 @@ void BM_RenderAndWriteFrame(benchmark::State& state) {
   state.SetLabel(state.range(0) ? "jpeg" : "png");
   state.counters["frames/s"] = benchmark::Counter(double(state.iterations()), benchmark::Counter::kIsRate);
 }
-BENCHMARK(BM_RenderAndWriteFrame)->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK(BM_RenderAndWriteFrame)->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond)->UseRealTime()->MinTime(5.0);
 
-// Raw rtcIntersect16 rate: coherent 4x4 primary packets over the full frame,
-// no shading, 4 rays per pixel, on the same scene and camera.
+// The whole `ldy render` command on the default scene: render, ground truth,
+// sRGB, encode and atomic write (pipelined), every 4th frame of the descent.
+void BM_RenderCommand(benchmark::State& state) {
+  const auto dir = std::filesystem::temp_directory_path() / "ldy_bench_command";
+  int64_t frames = 0;
+  for (auto _ : state) {
+    std::filesystem::remove_all(dir);
+    tools::RenderOptions options;
+    options.out_dir = dir.string();
+    options.stride = 4;
+    options.threads = 2;
+    options.quiet = true;
+    if (tools::run_render(options) != 0) state.SkipWithError("ldy render failed");
+    frames += (default_scene().trajectory.frame_count() + 3) / 4;
+  }
+  std::filesystem::remove_all(dir);
+  state.counters["frames/s"] = benchmark::Counter(double(frames), benchmark::Counter::kIsRate);
+}
+BENCHMARK(BM_RenderCommand)->Unit(benchmark::kMillisecond)->UseRealTime()->Iterations(1);
+
+// Raw rtcIntersect16 rate on the same scene and camera, as the floor: the
+// default frame's primary rays at 4 per pixel in coherent 4x4 packets, over
+// rows with TBB on 2 threads, no shading. Ray set-up is in float, as in the
+// renderer, and counted in the time. One iteration is one full frame.
 void BM_PacketRays(benchmark::State& state) {
-  tbb::global_control threads(tbb::global_control::max_allowed_parallelism, 1);
+  tbb::global_control threads(tbb::global_control::max_allowed_parallelism, size_t(state.range(0)));
   const render::SceneDescription scene = default_scene();
   const render::RayScene ray_scene(scene);
   const render::FrameRenderer renderer(ray_scene);
   const render::PinholeCamera cam = renderer.camera(0);
-  const Eigen::Vector3d o = cam.pose().position_world;
-  RTCIntersectContext context;
-  rtcInitIntersectContext(&context);
-  context.flags = RTC_INTERSECT_CONTEXT_FLAG_COHERENT;
-  alignas(64) RTCRayHit16 packet;
-  alignas(64) int valid[16];
-  for (int k = 0; k < 16; ++k) valid[k] = -1;
+  const Eigen::Vector3f o = cam.pose().position_world.cast<float>();
+  const Eigen::Matrix3f rot = cam.pose().world_from_cam.cast<float>();
+  const float inv_f = float(1.0 / cam.focal_px());
+  const float cx = float(scene.camera.cx()), cy = float(scene.camera.cy());
+  const int rows = scene.camera.height / 4;
   int64_t rays = 0;
   for (auto _ : state) {
-    for (int y = 0; y < scene.camera.height; y += 4)
+    tbb::parallel_for(0, rows, [&](int row) {
+      RTCIntersectContext context;
+      rtcInitIntersectContext(&context);
+      context.flags = RTC_INTERSECT_CONTEXT_FLAG_COHERENT;
+      alignas(64) RTCRayHit16 packet;
+      alignas(64) int valid[16];
+      for (int k = 0; k < 16; ++k) valid[k] = -1;
       for (int x = 0; x < scene.camera.width; x += 4)
-        for (int s = 0; s < 4; ++s) {
-          for (int k = 0; k < 16; ++k) {
-            const Eigen::Vector3d d = cam.ray_direction(x + (k & 3) + 0.25 * s, y + (k >> 2));
-            packet.ray.org_x[k] = float(o.x());
-            packet.ray.org_y[k] = float(o.y());
-            packet.ray.org_z[k] = float(o.z());
-            packet.ray.dir_x[k] = float(d.x());
-            packet.ray.dir_y[k] = float(d.y());
-            packet.ray.dir_z[k] = float(d.z());
-            packet.ray.tnear[k] = 0.0f;
-            packet.ray.tfar[k] = std::numeric_limits<float>::infinity();
-            packet.ray.mask[k] = 0xFFFFFFFFu;
-            packet.ray.time[k] = 0.0f;
-            packet.ray.flags[k] = 0;
-            packet.hit.geomID[k] = RTC_INVALID_GEOMETRY_ID;
+        for (int s = 0; s < 4; ++s)
+          {
+            for (int k = 0; k < 16; ++k) {
+              const float u = float(x + (k & 3)) + 0.25f * float(s), v = float(row * 4 + (k >> 2));
+              const Eigen::Vector3f d = rot * Eigen::Vector3f((u - cx) * inv_f, (v - cy) * inv_f, 1.0f);
+              packet.ray.org_x[k] = o.x();
+              packet.ray.org_y[k] = o.y();
+              packet.ray.org_z[k] = o.z();
+              packet.ray.dir_x[k] = d.x();
+              packet.ray.dir_y[k] = d.y();
+              packet.ray.dir_z[k] = d.z();
+              packet.ray.tnear[k] = 0.0f;
+              packet.ray.tfar[k] = std::numeric_limits<float>::infinity();
+              packet.ray.mask[k] = 0xFFFFFFFFu;
+              packet.ray.time[k] = 0.0f;
+              packet.ray.flags[k] = 0;
+              packet.hit.geomID[k] = RTC_INVALID_GEOMETRY_ID;
+            }
+            rtcIntersect16(valid, ray_scene.handle(), &context, &packet);
+            benchmark::DoNotOptimize(packet.hit.geomID[0]);
           }
-          rtcIntersect16(valid, ray_scene.handle(), &context, &packet);
-          benchmark::DoNotOptimize(packet.hit.geomID[0]);
-          rays += 16;
-        }
+    });
+    rays += int64_t(rows) * (scene.camera.width / 4) * 4 * 16;
   }
-  state.counters["Mrays/s/thread"] =
-      benchmark::Counter(double(rays) * 1e-6, benchmark::Counter::kIsRate);
+  state.counters["Mrays/s"] = benchmark::Counter(double(rays) * 1e-6, benchmark::Counter::kIsRate);
 }
-BENCHMARK(BM_PacketRays)->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK(BM_PacketRays)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond)->UseRealTime();
 
 }  // namespace
 

@@ -52,7 +52,7 @@ void write_image_rgb8(const std::string& path, int width, int height,
     if (!out) throw std::runtime_error(path + ": no image writer for this extension");
     OIIO::ImageSpec spec(width, height, 3, OIIO::TypeDesc::UINT8);
     spec.attribute("CompressionQuality", jpeg_quality);
-    spec.attribute("png:compressionLevel", 3);
+    spec.attribute("png:compressionLevel", 1);  // fastest: frames are large and noisy
     spec.attribute("Software", "ldy");
     if (!out->open(tmp, spec) || !out->write_image(OIIO::TypeDesc::UINT8, rgb.data()) ||
         !out->close()) {

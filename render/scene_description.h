@@ -86,7 +86,7 @@ struct RenderSettings {
 enum class ImageFormat { kPng, kJpeg };
 
 struct OutputSpec {
-  ImageFormat format = ImageFormat::kPng;
+  ImageFormat format = ImageFormat::kJpeg;
   int jpeg_quality = 95;
 };
 

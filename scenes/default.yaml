@@ -33,4 +33,4 @@ lighting:
 render:
   samples_per_pixel: 4
 output:
-  format: png
+  format: jpg                   # JPEG, quality 95, as the paper's VOC JPEGImages; png is lossless

@@ -385,7 +385,7 @@ render::SceneDescription parse(const YAML::Node& root, const std::string& file, 
   }
   {
     Section s = top.child("output");
-    d.output.format = s.option("format", "png", {"png", "jpg"}) == "png" ? ImageFormat::kPng
+    d.output.format = s.option("format", "jpg", {"png", "jpg"}) == "png" ? ImageFormat::kPng
                                                                         : ImageFormat::kJpeg;
     d.output.jpeg_quality = s.integer("jpeg_quality", 95, 1, 100);
     s.reject_unused();

@@ -74,9 +74,22 @@ TEST(RenderCommand, OutputIsBitIdenticalAcrossRunsAndThreadCounts) {
     ASSERT_EQ(run_render(o), 0);
     dirs.push_back(o.out_dir);
   }
-  for (const char* name : {"frame_00000.png", "frame_00007.png", "groundtruth.jsonl", "scene_resolved.yaml"})
+  for (const char* name : {"frame_00000.jpg", "frame_00007.jpg", "groundtruth.jsonl", "scene_resolved.yaml"}) {
+    ASSERT_FALSE(slurp(dirs[0] / name).empty()) << name;
     for (size_t i = 1; i < dirs.size(); ++i)
       EXPECT_EQ(slurp(dirs[0] / name), slurp(dirs[i] / name)) << name;
+  }
+  // Lossless frames too.
+  o.scene_path = write_scene("determinism_png", std::string(kSmallScene) + "output: {format: png}\n");
+  std::vector<std::string> png;
+  for (int threads : {1, 2}) {
+    o.threads = threads;
+    o.out_dir = fresh("render_png_" + std::to_string(threads)).string();
+    ASSERT_EQ(run_render(o), 0);
+    png.push_back(slurp(fs::path(o.out_dir) / "frame_00007.png"));
+  }
+  ASSERT_FALSE(png[0].empty());
+  EXPECT_EQ(png[0], png[1]);
 }
 
 TEST(RenderCommand, BadSceneWritesNothing) {
