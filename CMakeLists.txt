@@ -27,6 +27,8 @@ endif()
 # Bit-identical output must not depend on how the compiler fuses multiply-adds
 # in one translation unit versus another.
 add_compile_options(-ffp-contract=off)
+# sqrt without errno has no branch, so the per-lane loops can vectorise.
+add_compile_options(-fno-math-errno)
 
 find_package(embree 3.13 REQUIRED)
 find_package(OpenImageIO REQUIRED)

@@ -109,7 +109,7 @@ class ProceduralGround final : public GroundTexture {
 
   void albedo(const GroundLookup& in, float* r, float* g, float* b) const override {
     const int n = in.count;
-    float x[kLanes], y[kLanes], f[kLanes];
+    float x[kLanes] = {}, y[kLanes] = {}, f[kLanes] = {};
     for (int i = 0; i < n; ++i) {
       x[i] = in.x[i] * inv_scale_;
       y[i] = in.y[i] * inv_scale_;
@@ -130,7 +130,7 @@ class ProceduralGround final : public GroundTexture {
   }
 
   void grass(const float* x, const float* y, const float* f, int n, float* r, float* g, float* b) const {
-    float patches[kLanes], detail[kLanes], xo[kLanes], yo[kLanes];
+    float patches[kLanes], detail[kLanes], xo[kLanes] = {}, yo[kLanes] = {};
     fbm(x, y, f, n, 12.0f, 1.5f, seed_, 0.5f, patches);  // lush and dry areas
     offset(x, 311.0f, n, xo);
     offset(y, -97.0f, n, yo);

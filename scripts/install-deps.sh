@@ -5,7 +5,7 @@ set -euo pipefail
 
 packages=(
   build-essential cmake pkg-config ccache
-  libembree-dev libopenimageio-dev openimageio-tools
+  libembree-dev libopenimageio-dev
   libopencv-dev libopencv-contrib-dev
   libeigen3-dev libtbb-dev libyaml-cpp-dev nlohmann-json3-dev libpugixml-dev
   libcli11-dev libspdlog-dev librandom123-dev
