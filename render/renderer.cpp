@@ -175,6 +175,7 @@ void FrameRenderer::render_tile(int frame, const PinholeCamera& cam, int x0, int
       for (int s = 0; s < spp; ++s) {
         const float stratum_x = float(s % strata), stratum_y = float(s / strata);
         // Loop A: camera rays, every lane (invalid lanes are masked off).
+#pragma GCC ivdep
         for (int k = 0; k < kPacket; ++k) {
           const int x = px + (k & 3), y = py + (k >> 2);
           valid[k] = (x < x1 && y < y1) ? -1 : 0;
@@ -206,34 +207,55 @@ void FrameRenderer::render_tile(int frame, const PinholeCamera& cam, int x0, int
 
         // Loop B: hit geometry, footprints and shadow rays, branch-free over
         // all lanes; lanes that missed compute garbage that is masked off.
+        // Split into short loops, each simple enough for the compiler's SIMD.
+        float t[kPacket], n[3][kPacket], inv_n_dot_d[kPacket];
+#pragma GCC ivdep
         for (int k = 0; k < kPacket; ++k) {
-          const bool hit = valid[k] && primary.hit.geomID[k] != RTC_INVALID_GEOMETRY_ID;
+          // Bitwise, not &&: a short circuit is a branch, and branches stop SIMD.
+          const bool hit = (valid[k] != 0) & (primary.hit.geomID[k] != RTC_INVALID_GEOMETRY_ID);
           missed[k] = !hit;
-          const float t = hit ? primary.ray.tfar[k] : 1.0f;
-          const float dir[3] = {primary.ray.dir_x[k], primary.ray.dir_y[k], primary.ray.dir_z[k]};
-          float n[3] = {primary.hit.Ng_x[k], primary.hit.Ng_y[k], hit ? primary.hit.Ng_z[k] : 1.0f};
-          const float inv_len = 1.0f / std::sqrt(dot3(n, n));
-          const float flip = dot3(n, dir) > 0.0f ? -inv_len : inv_len;
-          for (float& component : n) component *= flip;
-          const float n_dot_d = dot3(n, dir);
-          const float inv_n_dot_d = 1.0f / (n_dot_d != 0.0f ? n_dot_d : -1.0f);
-          for (int c = 0; c < 3; ++c) hit_point[c][k] = origin[c] + t * dir[c];
+          t[k] = hit ? primary.ray.tfar[k] : 1.0f;
+          const float nx = primary.hit.Ng_x[k], ny = primary.hit.Ng_y[k];
+          const float nz = hit ? primary.hit.Ng_z[k] : 1.0f;
+          const float dx = primary.ray.dir_x[k], dy = primary.ray.dir_y[k], dz = primary.ray.dir_z[k];
+          const float inv_len = 1.0f / std::sqrt(nx * nx + ny * ny + nz * nz);
+          const float flip = (nx * dx + ny * dy + nz * dz) > 0.0f ? -inv_len : inv_len;
+          n[0][k] = nx * flip;
+          n[1][k] = ny * flip;
+          n[2][k] = nz * flip;
+          const float n_dot_d = n[0][k] * dx + n[1][k] * dy + n[2][k] * dz;
+          inv_n_dot_d[k] = 1.0f / (n_dot_d != 0.0f ? n_dot_d : -1.0f);
+        }
+#pragma GCC ivdep
+        for (int k = 0; k < kPacket; ++k) {
+          const float dx = primary.ray.dir_x[k], dy = primary.ray.dir_y[k], dz = primary.ray.dir_z[k];
+          const float ku = (n[0][k] * ddu[0] + n[1][k] * ddu[1] + n[2][k] * ddu[2]) * inv_n_dot_d[k];
+          const float kv = (n[0][k] * ddv[0] + n[1][k] * ddv[1] + n[2][k] * ddv[2]) * inv_n_dot_d[k];
+          const float ts = t[k] * sample_spacing;
+          hit_point[0][k] = origin[0] + t[k] * dx;
+          hit_point[1][k] = origin[1] + t[k] * dy;
+          hit_point[2][k] = origin[2] + t[k] * dz;
           // Ray differentials on the hit's tangent plane, per sample spacing.
-          const float ku = dot3(n, ddu) * inv_n_dot_d, kv = dot3(n, ddv) * inv_n_dot_d;
-          for (int c = 0; c < 3; ++c) {
-            dpdu[c][k] = t * (ddu[c] - ku * dir[c]) * sample_spacing;
-            dpdv[c][k] = t * (ddv[c] - kv * dir[c]) * sample_spacing;
-          }
-          cos_sun[k] = hit ? std::max(dot3(n, sun), 0.0f) : 0.0f;
+          dpdu[0][k] = ts * (ddu[0] - ku * dx);
+          dpdu[1][k] = ts * (ddu[1] - ku * dy);
+          dpdu[2][k] = ts * (ddu[2] - ku * dz);
+          dpdv[0][k] = ts * (ddv[0] - kv * dx);
+          dpdv[1][k] = ts * (ddv[1] - kv * dy);
+          dpdv[2][k] = ts * (ddv[2] - kv * dz);
+          const float cs = n[0][k] * sun[0] + n[1][k] * sun[1] + n[2][k] * sun[2];
+          cos_sun[k] = missed[k] ? 0.0f : std::max(cs, 0.0f);
+        }
+#pragma GCC ivdep
+        for (int k = 0; k < kPacket; ++k) {
           // A direction inside the sun's disc (uniform over the cone).
           const float cos_a = 1.0f - disc_u[k] * one_minus_cos_sun_radius;
           const float sin_a = std::sqrt(std::max(0.0f, 1.0f - cos_a * cos_a));
           const int j = std::min(int(disc_v[k] * float(CircleTable::kSize)), CircleTable::kSize - 1);
           const float cp = circle.cos_[j] * sin_a, sp = circle.sin_[j] * sin_a;
-          const float eps = 1e-4f * std::max(1.0f, t);
-          shadow.org_x[k] = hit_point[0][k] + eps * n[0];
-          shadow.org_y[k] = hit_point[1][k] + eps * n[1];
-          shadow.org_z[k] = hit_point[2][k] + eps * n[2];
+          const float eps = 1e-4f * std::max(1.0f, t[k]);
+          shadow.org_x[k] = hit_point[0][k] + eps * n[0][k];
+          shadow.org_y[k] = hit_point[1][k] + eps * n[1][k];
+          shadow.org_z[k] = hit_point[2][k] + eps * n[2][k];
           shadow.dir_x[k] = cos_a * sun[0] + cp * sun_t[0] + sp * sun_b[0];
           shadow.dir_y[k] = cos_a * sun[1] + cp * sun_t[1] + sp * sun_b[1];
           shadow.dir_z[k] = cos_a * sun[2] + cp * sun_t[2] + sp * sun_b[2];
@@ -243,7 +265,7 @@ void FrameRenderer::render_tile(int frame, const PinholeCamera& cam, int x0, int
           shadow.mask[k] = 0xFFFFFFFFu;
           shadow.id[k] = unsigned(k);
           shadow.flags[k] = 0;
-          shadow_valid[k] = (shadows && cos_sun[k] > 0.0f) ? -1 : 0;
+          shadow_valid[k] = (shadows & (cos_sun[k] > 0.0f)) ? -1 : 0;
         }
 
         // Loop C: reflectance by material (the sky for rays that missed).
@@ -296,13 +318,16 @@ void FrameRenderer::render_tile(int frame, const PinholeCamera& cam, int x0, int
         if (shadows) rtcOccluded16(shadow_valid, scene_.handle(), &shadow_context, &shadow);
 
         // Loop D: accumulate.
+#pragma GCC ivdep
         for (int k = 0; k < kPacket; ++k) {
-          const bool lit = shadows ? (shadow_valid[k] && shadow.tfar[k] >= 0.0f) : true;
+          const bool lit = shadows ? ((shadow_valid[k] != 0) & (shadow.tfar[k] >= 0.0f)) : true;
           const float direct = lit ? cos_sun[k] : 0.0f;
-          for (int c = 0; c < 3; ++c) {
-            const float surface = albedo[c][k] * (sky_light[c] + direct * sun_light[c]);
-            sum[c][k] += valid[k] ? (missed[k] ? sky_rgb[c][k] : surface) : 0.0f;
-          }
+          const float r = albedo[0][k] * (sky_light[0] + direct * sun_light[0]);
+          const float g = albedo[1][k] * (sky_light[1] + direct * sun_light[1]);
+          const float b = albedo[2][k] * (sky_light[2] + direct * sun_light[2]);
+          sum[0][k] += valid[k] ? (missed[k] ? sky_rgb[0][k] : r) : 0.0f;
+          sum[1][k] += valid[k] ? (missed[k] ? sky_rgb[1][k] : g) : 0.0f;
+          sum[2][k] += valid[k] ? (missed[k] ? sky_rgb[2][k] : b) : 0.0f;
         }
       }
       const float inv_spp = 1.0f / float(spp);
