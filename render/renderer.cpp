@@ -160,8 +160,8 @@ void FrameRenderer::render_tile(int frame, const PinholeCamera& cam, int x0, int
   alignas(64) int shadow_valid[kPacket];
   float disc_u[kPacket], disc_v[kPacket];
   float albedo[3][kPacket] = {}, cos_sun[kPacket], sky_rgb[3][kPacket] = {};
-  float hit_point[3][kPacket], dpdu[3][kPacket], dpdv[3][kPacket];
-  bool missed[kPacket];
+  float ray_dir[3][kPacket], hit_point[3][kPacket], dpdu[3][kPacket], dpdv[3][kPacket];
+  int missed[kPacket];  // int, not bool: 32-bit masks keep the lane loops in one vector width
   GroundLookup lookup;
   int lookup_lane[kPacket];
 
@@ -190,9 +190,9 @@ void FrameRenderer::render_tile(int frame, const PinholeCamera& cam, int x0, int
           primary.ray.org_x[k] = origin[0];
           primary.ray.org_y[k] = origin[1];
           primary.ray.org_z[k] = origin[2];
-          primary.ray.dir_x[k] = axis[0][0] * dcx + axis[1][0] * dcy + axis[2][0];
-          primary.ray.dir_y[k] = axis[0][1] * dcx + axis[1][1] * dcy + axis[2][1];
-          primary.ray.dir_z[k] = axis[0][2] * dcx + axis[1][2] * dcy + axis[2][2];
+          ray_dir[0][k] = primary.ray.dir_x[k] = axis[0][0] * dcx + axis[1][0] * dcy + axis[2][0];
+          ray_dir[1][k] = primary.ray.dir_y[k] = axis[0][1] * dcx + axis[1][1] * dcy + axis[2][1];
+          ray_dir[2][k] = primary.ray.dir_z[k] = axis[0][2] * dcx + axis[1][2] * dcy + axis[2][2];
           primary.ray.tnear[k] = 0.0f;
           primary.ray.tfar[k] = inf;
           primary.ray.time[k] = 0.0f;
@@ -213,7 +213,7 @@ void FrameRenderer::render_tile(int frame, const PinholeCamera& cam, int x0, int
         for (int k = 0; k < kPacket; ++k) {
           // Bitwise, not &&: a short circuit is a branch, and branches stop SIMD.
           const bool hit = (valid[k] != 0) & (primary.hit.geomID[k] != RTC_INVALID_GEOMETRY_ID);
-          missed[k] = !hit;
+          missed[k] = hit ? 0 : 1;
           t[k] = hit ? primary.ray.tfar[k] : 1.0f;
           const float nx = primary.hit.Ng_x[k], ny = primary.hit.Ng_y[k];
           const float nz = hit ? primary.hit.Ng_z[k] : 1.0f;
@@ -228,7 +228,7 @@ void FrameRenderer::render_tile(int frame, const PinholeCamera& cam, int x0, int
         }
 #pragma GCC ivdep
         for (int k = 0; k < kPacket; ++k) {
-          const float dx = primary.ray.dir_x[k], dy = primary.ray.dir_y[k], dz = primary.ray.dir_z[k];
+          const float dx = ray_dir[0][k], dy = ray_dir[1][k], dz = ray_dir[2][k];
           const float ku = (n[0][k] * ddu[0] + n[1][k] * ddu[1] + n[2][k] * ddu[2]) * inv_n_dot_d[k];
           const float kv = (n[0][k] * ddv[0] + n[1][k] * ddv[1] + n[2][k] * ddv[2]) * inv_n_dot_d[k];
           const float ts = t[k] * sample_spacing;
@@ -318,16 +318,23 @@ void FrameRenderer::render_tile(int frame, const PinholeCamera& cam, int x0, int
         if (shadows) rtcOccluded16(shadow_valid, scene_.handle(), &shadow_context, &shadow);
 
         // Loop D: accumulate.
+        float direct[kPacket];
+        if (shadows) {
+          for (int k = 0; k < kPacket; ++k)
+            direct[k] = (shadow_valid[k] != 0) & (shadow.tfar[k] >= 0.0f) ? cos_sun[k] : 0.0f;
+        } else {
+          for (int k = 0; k < kPacket; ++k) direct[k] = cos_sun[k];
+        }
 #pragma GCC ivdep
         for (int k = 0; k < kPacket; ++k) {
-          const bool lit = shadows ? ((shadow_valid[k] != 0) & (shadow.tfar[k] >= 0.0f)) : true;
-          const float direct = lit ? cos_sun[k] : 0.0f;
-          const float r = albedo[0][k] * (sky_light[0] + direct * sun_light[0]);
-          const float g = albedo[1][k] * (sky_light[1] + direct * sun_light[1]);
-          const float b = albedo[2][k] * (sky_light[2] + direct * sun_light[2]);
-          sum[0][k] += valid[k] ? (missed[k] ? sky_rgb[0][k] : r) : 0.0f;
-          sum[1][k] += valid[k] ? (missed[k] ? sky_rgb[1][k] : g) : 0.0f;
-          sum[2][k] += valid[k] ? (missed[k] ? sky_rgb[2][k] : b) : 0.0f;
+          const float r = albedo[0][k] * (sky_light[0] + direct[k] * sun_light[0]);
+          const float g = albedo[1][k] * (sky_light[1] + direct[k] * sun_light[1]);
+          const float b = albedo[2][k] * (sky_light[2] + direct[k] * sun_light[2]);
+          const bool keep = valid[k] != 0;
+          const bool sky = missed[k] != 0;
+          sum[0][k] += keep ? (sky ? sky_rgb[0][k] : r) : 0.0f;
+          sum[1][k] += keep ? (sky ? sky_rgb[1][k] : g) : 0.0f;
+          sum[2][k] += keep ? (sky ? sky_rgb[2][k] : b) : 0.0f;
         }
       }
       const float inv_spp = 1.0f / float(spp);
