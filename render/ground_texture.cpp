@@ -48,27 +48,33 @@ inline int32_t floor_split(float x, float& fraction) {
 
 inline float smootherstep(float t) { return t * t * t * (t * (t * 6.0f - 15.0f) + 10.0f); }
 
-// 2-D gradient noise in about [-1, 1]: diagonal gradients chosen by the hash
-// of each lattice corner; infinite and non-periodic.
+// 2-D gradient noise in about [-1, 1]: diagonal gradients chosen by a hash of
+// each lattice corner; infinite and non-periodic. The per-axis products are
+// shared between corners, and the gradient comes from the hash's top bits,
+// which one multiply mixes best.
 inline float gradient_noise(float x, float y, uint32_t seed) {
   float tx, ty;
   const int32_t ix = floor_split(x, tx), iy = floor_split(y, ty);
-  auto corner = [&](int32_t cx, int32_t cy, float dx, float dy) {
-    const uint32_t h = lattice_hash(ix + cx, iy + cy, seed);
-    return ((h & 1U) ? dx : -dx) + ((h & 2U) ? dy : -dy);
+  const uint32_t hx0 = uint32_t(ix) * 0x8da6b343U, hx1 = hx0 + 0x8da6b343U;
+  const uint32_t hy0 = uint32_t(iy) * 0xd8163841U ^ seed, hy1 = (uint32_t(iy) + 1U) * 0xd8163841U ^ seed;
+  auto corner = [](uint32_t h, float dx, float dy) {
+    h ^= h >> 16;
+    h *= 0x7feb352dU;
+    return ((h & 0x80000000U) ? dx : -dx) + ((h & 0x40000000U) ? dy : -dy);
   };
-  const float n00 = corner(0, 0, tx, ty), n10 = corner(1, 0, tx - 1, ty);
-  const float n01 = corner(0, 1, tx, ty - 1), n11 = corner(1, 1, tx - 1, ty - 1);
+  const float n00 = corner(hx0 ^ hy0, tx, ty), n10 = corner(hx1 ^ hy0, tx - 1, ty);
+  const float n01 = corner(hx0 ^ hy1, tx, ty - 1), n11 = corner(hx1 ^ hy1, tx - 1, ty - 1);
   const float u = smootherstep(tx), v = smootherstep(ty);
   const float a = n00 + u * (n10 - n00), b = n01 + u * (n11 - n01);
   return 0.7071f * (a + v * (b - a));
 }
 
-// Weight of a feature of the given wavelength seen through a footprint: 1 when
-// well resolved, fading to 0 (its mean) below two footprints.
+// Weight of a feature of the given wavelength seen through a footprint: 1 from
+// three footprints up, fading to 0 (its mean) at 1.5, below the Nyquist limit
+// of two samples per wavelength.
 inline float band_limit(float wavelength, float footprint) {
   const float ratio = wavelength / std::max(footprint, 1e-6f);
-  return std::clamp((ratio - 2.0f) * 0.5f, 0.0f, 1.0f);
+  return std::clamp((ratio - 1.5f) * (1.0f / 1.5f), 0.0f, 1.0f);
 }
 
 // Band-limited fractal noise from wavelength_max down to wavelength_min, for
@@ -80,9 +86,11 @@ void fbm(const float* x, const float* y, const float* footprint, int n, float wa
     out[i] = 0.0f;
     min_footprint = std::min(min_footprint, footprint[i]);
   }
+  // Normalised by the root of the summed squared amplitudes, so the result's
+  // spread is that of one octave however many octaves are summed.
   float amplitude = 1.0f, norm = 0.0f, c = 1.0f, s = 0.0f;
   for (float w = wavelength_max; w >= wavelength_min; w *= 0.5f) {
-    norm += amplitude;
+    norm += amplitude * amplitude;
     if (band_limit(w, min_footprint) <= 0.0f) break;  // no lane resolves this octave
     const float inv = 1.0f / w;
     for (int i = 0; i < n; ++i) {
@@ -95,7 +103,7 @@ void fbm(const float* x, const float* y, const float* footprint, int n, float wa
     s = s * 0.8f + c * 0.6f;
     c = nc;
   }
-  const float inv_norm = norm > 0.0f ? 1.0f / norm : 0.0f;
+  const float inv_norm = norm > 0.0f ? 1.0f / std::sqrt(norm) : 0.0f;
   for (int i = 0; i < n; ++i) out[i] *= inv_norm;
 }
 
@@ -134,10 +142,10 @@ class ProceduralGround final : public GroundTexture {
     fbm(x, y, f, n, 12.0f, 1.5f, seed_, 0.5f, patches);  // lush and dry areas
     offset(x, 311.0f, n, xo);
     offset(y, -97.0f, n, yo);
-    fbm(xo, yo, f, n, 0.8f, 0.01f, seed_ ^ 0xA5A5U, 0.6f, detail);  // tufts and blades
+    fbm(xo, yo, f, n, 0.25f, 0.008f, seed_ ^ 0xA5A5U, 0.85f, detail);  // tufts and blades
     for (int i = 0; i < n; ++i) {
       const float t = std::clamp(0.45f + 0.9f * patches[i], 0.0f, 1.0f);
-      const float k = 1.0f + 0.55f * detail[i];
+      const float k = std::max(0.2f, 1.0f + 1.1f * detail[i]);
       r[i] = lerp(0.055f, 0.150f, t) * k;
       g[i] = lerp(0.110f, 0.140f, t) * k;
       b[i] = lerp(0.030f, 0.060f, t) * k;

@@ -5,6 +5,7 @@
 #include <stdexcept>
 
 #include <OpenImageIO/imageio.h>
+#include <tbb/parallel_for.h>
 
 #include "annotations/atomic_file.h"
 
@@ -30,10 +31,14 @@ struct SrgbTable {
 std::vector<uint8_t> to_srgb8(const LinearImage& image) {
   static const SrgbTable table;
   std::vector<uint8_t> out(image.rgb.size());
-  for (size_t i = 0; i < image.rgb.size(); ++i) {
-    const float l = std::clamp(image.rgb[i], 0.0f, 1.0f);
-    out[i] = table.value[int(l * SrgbTable::kSize + 0.5f)];
-  }
+  const size_t row = size_t(image.width) * 3;
+  tbb::parallel_for(0, image.height, [&](int y) {
+    const size_t first = size_t(y) * row;
+    for (size_t i = first; i < first + row; ++i) {
+      const float l = std::clamp(image.rgb[i], 0.0f, 1.0f);
+      out[i] = table.value[int(l * SrgbTable::kSize + 0.5f)];
+    }
+  });
   return out;
 }
 

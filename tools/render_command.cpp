@@ -93,11 +93,14 @@ int run_render(const RenderOptions& options) {
       char name[64];
       std::snprintf(name, sizeof name, "frame_%05d%s", frame, render::image_extension(scene.output.format));
       render::LinearImage image;
-      arena.execute([&] { image = renderer.render(frame); });
+      auto pixels = std::make_shared<std::vector<uint8_t>>();
+      arena.execute([&] {
+        image = renderer.render(frame);
+        *pixels = render::to_srgb8(image);
+      });
       records.push_back(render::compute_ground_truth(ray_scene, renderer, frame, name));
       // Encode and write this frame while the next one renders.
       if (pending_write.valid()) pending_write.get();
-      auto pixels = std::make_shared<std::vector<uint8_t>>(render::to_srgb8(image));
       const std::string path = (out / name).string();
       const int width = image.width, height = image.height, quality = scene.output.jpeg_quality;
       pending_write = std::async(std::launch::async, [path, pixels, width, height, quality] {
