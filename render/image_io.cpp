@@ -16,12 +16,12 @@ namespace {
 // sRGB encoding via a table over 4096 linear steps (exact enough for 8 bits).
 struct SrgbTable {
   static constexpr int kSize = 4096;
-  uint8_t value[kSize + 1];
+  uint32_t value[kSize + 1];  // 32-bit entries: a table the SIMD gather can read
   SrgbTable() {
     for (int i = 0; i <= kSize; ++i) {
       const double l = double(i) / kSize;
       const double e = l <= 0.0031308 ? 12.92 * l : 1.055 * std::pow(l, 1.0 / 2.4) - 0.055;
-      value[i] = uint8_t(std::lround(std::clamp(e, 0.0, 1.0) * 255.0));
+      value[i] = uint32_t(std::lround(std::clamp(e, 0.0, 1.0) * 255.0));
     }
   }
 };
@@ -36,7 +36,7 @@ std::vector<uint8_t> to_srgb8(const LinearImage& image) {
     const size_t first = size_t(y) * row;
     for (size_t i = first; i < first + row; ++i) {
       const float l = std::clamp(image.rgb[i], 0.0f, 1.0f);
-      out[i] = table.value[int(l * SrgbTable::kSize + 0.5f)];
+      out[i] = uint8_t(table.value[int(l * SrgbTable::kSize + 0.5f)]);
     }
   });
   return out;
