@@ -71,6 +71,8 @@ json to_json(const FrameRecord& r) {
   if (r.sun_azimuth_deg) j["sun_azimuth_deg"] = *r.sun_azimuth_deg;
   if (r.image_width) j["image_width"] = *r.image_width;
   if (r.image_height) j["image_height"] = *r.image_height;
+  if (r.sequence) j["sequence"] = *r.sequence;
+  if (!r.conditions.is_null()) j["conditions"] = r.conditions;
   return j;
 }
 
@@ -100,6 +102,14 @@ FrameRecord from_json(const json& j, const std::string& where) {
   r.sun_azimuth_deg = optional_number(j, "sun_azimuth_deg", where);
   r.image_width = optional_int(j, "image_width", where);
   r.image_height = optional_int(j, "image_height", where);
+  if (auto it = j.find("sequence"); it != j.end() && !it->is_null()) {
+    if (!it->is_string()) fail(where, "sequence", "expected a string");
+    r.sequence = it->get<std::string>();
+  }
+  if (auto it = j.find("conditions"); it != j.end() && !it->is_null()) {
+    if (!it->is_object()) fail(where, "conditions", "expected an object");
+    r.conditions = *it;
+  }
   return r;
 }
 

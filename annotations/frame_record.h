@@ -34,6 +34,11 @@ struct FrameRecord {
   std::optional<double> sun_azimuth_deg;        // clockwise from north
   std::optional<int> image_width;
   std::optional<int> image_height;
+
+  // Datasets (ldy generate): the sequence the frame belongs to, and the
+  // conditions it was rendered under (docs/datasets.md), as a JSON object.
+  std::optional<std::string> sequence;
+  nlohmann::json conditions;  // null when absent
 };
 
 nlohmann::json to_json(const FrameRecord& record);

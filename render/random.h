@@ -17,24 +17,30 @@ enum class RandomStream : uint32_t {
   kSceneDistribution = 3,
   kGroundTexture = 4,
   kHeightField = 5,
+  kSequenceSeed = 6,
+  kDatasetSplit = 7,
 };
 
-// Four uniform floats in [0, 1) for the counter (a, b, c) under (seed, stream).
-inline std::array<double, 4> philox_uniform4(uint64_t seed, RandomStream stream, uint32_t a,
-                                             uint32_t b, uint32_t c) {
+// Four raw 32-bit words for the counter (a, b, c) under (seed, stream).
+inline std::array<uint32_t, 4> philox_words(uint64_t seed, RandomStream stream, uint32_t a,
+                                            uint32_t b, uint32_t c) {
   using Philox = r123::Philox4x32;
   const Philox::key_type key = {{uint32_t(seed), uint32_t(seed >> 32) ^ (uint32_t(stream) << 24)}};
   const Philox::ctr_type ctr = {{a, b, c, uint32_t(stream)}};
   const Philox::ctr_type r = Philox()(ctr, key);
+  return {r[0], r[1], r[2], r[3]};
+}
+
+// Four uniform numbers in [0, 1) for the counter (a, b, c) under (seed, stream).
+inline std::array<double, 4> philox_uniform4(uint64_t seed, RandomStream stream, uint32_t a,
+                                             uint32_t b, uint32_t c) {
+  const auto w = philox_words(seed, stream, a, b, c);
   constexpr double kScale = 1.0 / 4294967296.0;
-  return {r[0] * kScale, r[1] * kScale, r[2] * kScale, r[3] * kScale};
+  return {w[0] * kScale, w[1] * kScale, w[2] * kScale, w[3] * kScale};
 }
 
 inline uint32_t philox_u32(uint64_t seed, RandomStream stream, uint32_t a, uint32_t b, uint32_t c) {
-  using Philox = r123::Philox4x32;
-  const Philox::key_type key = {{uint32_t(seed), uint32_t(seed >> 32) ^ (uint32_t(stream) << 24)}};
-  const Philox::ctr_type ctr = {{a, b, c, uint32_t(stream)}};
-  return Philox()(ctr, key)[0];
+  return philox_words(seed, stream, a, b, c)[0];
 }
 
 }  // namespace ldy::render

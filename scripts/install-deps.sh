@@ -10,6 +10,7 @@ packages=(
   libeigen3-dev libtbb-dev libyaml-cpp-dev nlohmann-json3-dev libpugixml-dev
   libcli11-dev libspdlog-dev librandom123-dev
   libgtest-dev libgmock-dev libbenchmark-dev
+  python3
 )
 
 missing=()

@@ -10,7 +10,8 @@ function(ldy_test name)
   gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
 endfunction()
 
-ldy_test(test_annotations annotations/frame_record_test.cpp)
+ldy_test(test_annotations annotations/frame_record_test.cpp annotations/voc_test.cpp
+         annotations/exporters_test.cpp)
 ldy_test(test_render
   render/camera_test.cpp
   render/marker_pattern_test.cpp
@@ -20,7 +21,9 @@ ldy_test(test_render
   render/determinism_test.cpp
   render/image_measure.cpp)
 ldy_test(test_scenes scenes/scene_loader_test.cpp)
-ldy_test(test_tools tools/render_command_test.cpp)
+ldy_test(test_tools tools/render_command_test.cpp tools/dataset_command_test.cpp)
+target_compile_definitions(test_tools PRIVATE LDY_BINARY="$<TARGET_FILE:ldy>")
+add_dependencies(test_tools ldy)
 
 # GCC 12 warns inside its own AVX-512 headers when Eigen's QR is inlined with -march=native.
 set_source_files_properties(render/image_measure.cpp PROPERTIES COMPILE_OPTIONS -Wno-maybe-uninitialized)

@@ -1,6 +1,9 @@
 // ldy: synthetic drone-landing data and the lightDenseYOLO marker tracker.
+#include <cstdio>
+
 #include <CLI/CLI.hpp>
 
+#include "tools/dataset_command.h"
 #include "tools/render_command.h"
 
 int main(int argc, char** argv) {
@@ -30,6 +33,51 @@ int main(int argc, char** argv) {
   render_cmd->add_flag("--overwrite", render.overwrite, "Render into a non-empty folder");
   render_cmd->add_flag("--quiet", render.quiet, "No progress lines");
 
+  ldy::tools::GenerateOptions generate;
+  int generate_sequences = 0, generate_frames = 0;
+  uint64_t generate_seed = 1;
+  std::string shard = "0/1";
+  CLI::App* generate_cmd = app.add_subcommand(
+      "generate", "Render many randomised sequences into a Pascal VOC dataset (docs/datasets.md)");
+  generate_cmd->add_option("--scene", generate.scene_path, "Scene YAML, or a recipe of scenes")
+      ->required()
+      ->check(CLI::ExistingFile);
+  auto* sequences_opt = generate_cmd->add_option("--sequences", generate_sequences,
+                                                 "Number of sequences (a recipe sets its own)")
+                            ->check(CLI::PositiveNumber);
+  generate_cmd->add_option("--out", generate.out_dir, "Dataset folder (empty, or --resume)")->required();
+  auto* generate_seed_opt =
+      generate_cmd->add_option("--seed", generate_seed, "Base seed; sequence seeds derive from it (default 1)");
+  auto* generate_frames_opt = generate_cmd->add_option(
+      "--frames", generate_frames, "At most F frames per sequence, spread evenly over the descent")
+                                  ->check(CLI::PositiveNumber);
+  generate_cmd->add_option("--shard", shard, "Render only share I of N (I/N, I from 0)")->capture_default_str();
+  generate_cmd->add_flag("--resume", generate.resume, "Continue an interrupted run in --out");
+  generate_cmd->add_option("--threads", generate.threads, "Worker threads (0: all cores)")
+      ->check(CLI::NonNegativeNumber);
+  generate_cmd->add_flag("--quiet", generate.quiet, "No progress output");
+
+  std::string merge_out;
+  std::vector<std::string> merge_shards;
+  bool merge_quiet = false;
+  CLI::App* merge_cmd = app.add_subcommand("merge", "Combine the shard folders of one ldy generate run");
+  merge_cmd->add_option("--out", merge_out, "Merged dataset folder (empty or absent)")->required();
+  merge_cmd->add_option("shards", merge_shards, "Shard folders")->required()->check(CLI::ExistingDirectory);
+  merge_cmd->add_flag("--quiet", merge_quiet, "No summary line");
+
+  std::string validate_dir;
+  CLI::App* validate_cmd = app.add_subcommand(
+      "validate", "Check a Pascal VOC dataset (ours or another's); exits non-zero on any defect");
+  validate_cmd->add_option("dir", validate_dir, "Dataset folder")->required()->check(CLI::ExistingDirectory);
+
+  std::string convert_dir, convert_format, convert_out;
+  CLI::App* convert_cmd = app.add_subcommand("convert", "Export a VOC dataset as YOLO txt or COCO JSON");
+  convert_cmd->add_option("dir", convert_dir, "VOC dataset folder")->required()->check(CLI::ExistingDirectory);
+  convert_cmd->add_option("--to", convert_format, "yolo or coco")
+      ->required()
+      ->check(CLI::IsMember({"yolo", "coco"}));
+  convert_cmd->add_option("--out", convert_out, "Output folder")->required();
+
   CLI11_PARSE(app, argc, argv);
 
   if (render_cmd->parsed()) {
@@ -37,5 +85,18 @@ int main(int argc, char** argv) {
     if (*seed_opt) render.seed = seed;
     return ldy::tools::run_render(render);
   }
+  if (generate_cmd->parsed()) {
+    if (*sequences_opt) generate.sequences = generate_sequences;
+    if (*generate_frames_opt) generate.frames = generate_frames;
+    if (*generate_seed_opt) generate.seed = generate_seed;
+    if (!ldy::tools::parse_shard(shard, generate.shard_index, generate.shard_count)) {
+      std::fprintf(stderr, "ldy generate: --shard must be I/N with 0 <= I < N, got '%s'\n", shard.c_str());
+      return 2;
+    }
+    return ldy::tools::run_generate(generate);
+  }
+  if (merge_cmd->parsed()) return ldy::tools::run_merge(merge_out, merge_shards, merge_quiet);
+  if (validate_cmd->parsed()) return ldy::tools::run_validate(validate_dir);
+  if (convert_cmd->parsed()) return ldy::tools::run_convert(convert_dir, convert_format, convert_out);
   return 0;
 }

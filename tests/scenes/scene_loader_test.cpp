@@ -1,6 +1,9 @@
 #include "scenes/scene_loader.h"
 
+#include "scenes/recipe.h"
+
 #include <filesystem>
+#include <fstream>
 
 #include <gtest/gtest.h>
 
@@ -133,13 +136,44 @@ TEST(SceneLoader, MissingFileIsAnError) {
 TEST(SceneLoader, EveryShippedSceneLoads) {
   int count = 0;
   for (const auto& entry : std::filesystem::directory_iterator(std::string(LDY_SOURCE_DIR) + "/scenes")) {
-    if (entry.path().extension() != ".yaml") continue;
+    if (entry.path().extension() != ".yaml" || is_recipe_file(entry.path().string())) continue;
     SCOPED_TRACE(entry.path().string());
     const auto loaded = load_scene_file(entry.path().string());
     EXPECT_GT(loaded.description.trajectory.frame_count(), 1);
     ++count;
   }
   EXPECT_GE(count, 7);  // default plus the six paper presets
+}
+
+TEST(Recipe, DDroneCDB2RecipeHasTheTablesImageCount) {
+  const auto entries = load_recipe(std::string(LDY_SOURCE_DIR) + "/scenes/ddronec-db2.yaml");
+  ASSERT_EQ(entries.size(), 6u);
+  int images = 0;
+  for (const auto& e : entries) {
+    images += e.images;
+    // Every sequence must fit in its scene's descent.
+    const auto scene = load_scene_file(e.scene_path).description;
+    EXPECT_LE((e.images + e.sequences - 1) / e.sequences, scene.trajectory.frame_count()) << e.scene_path;
+  }
+  EXPECT_EQ(images, 10642);
+}
+
+TEST(Recipe, BadRecipesNameTheLine) {
+  const std::string path = (std::filesystem::temp_directory_path() / "ldy_bad_recipe.yaml").string();
+  for (const char* text : {"recipe:\n  - {scene: nothere.yaml, sequences: 1, images: 3}\n",
+                           "recipe:\n  - {scene: default.yaml, sequences: 0, images: 3}\n",
+                           "recipe:\n  - {scene: default.yaml, images: 3, colour: red}\n"}) {
+    std::ofstream(path) << text;
+    std::filesystem::copy_file(std::string(LDY_SOURCE_DIR) + "/scenes/default.yaml",
+                               std::filesystem::temp_directory_path() / "default.yaml",
+                               std::filesystem::copy_options::overwrite_existing);
+    try {
+      load_recipe(path);
+      ADD_FAILURE() << "no error for " << text;
+    } catch (const SceneError& e) {
+      EXPECT_NE(std::string(e.what()).find(path + ":2:"), std::string::npos) << e.what();
+    }
+  }
 }
 
 TEST(SceneLoader, PaperPresetsMatchTableFive) {

@@ -1,0 +1,271 @@
+#include "tools/dataset_command.h"
+
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <map>
+#include <set>
+#include <sstream>
+
+#include <gtest/gtest.h>
+#include <unistd.h>
+
+#include "annotations/frame_record.h"
+#include "annotations/voc.h"
+
+namespace ldy::tools {
+namespace {
+
+namespace fs = std::filesystem;
+
+// ctest runs tests in parallel processes: paths carry the process id.
+std::string unique(const std::string& name) { return "ldy_test_ds_" + std::to_string(::getpid()) + "_" + name; }
+
+fs::path fresh(const std::string& name) {
+  const fs::path p = fs::temp_directory_path() / unique(name);
+  fs::remove_all(p);
+  return p;
+}
+
+std::string slurp(const fs::path& p) {
+  std::ifstream in(p, std::ios::binary);
+  std::stringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+// Every file under a folder, by relative path, with its bytes.
+std::map<std::string, std::string> tree(const fs::path& root) {
+  std::map<std::string, std::string> files;
+  for (const auto& e : fs::recursive_directory_iterator(root))
+    if (e.is_regular_file()) files[fs::relative(e.path(), root).string()] = slurp(e.path());
+  return files;
+}
+
+std::string tiny_scene() {
+  const fs::path p = fs::temp_directory_path() / (unique("tiny") + ".yaml");
+  std::ofstream(p) << R"(camera: {width: 128, height: 80}
+trajectory:
+  start_altitude_m: 14
+  end_altitude_m: 1
+  descent_speed_mps: 6
+  yaw_deg: {uniform: [0, 360]}
+  offset_start_m: [{uniform: [-4, 4]}, {uniform: [-4, 4]}]
+marker: {yaw_deg: {uniform: [0, 360]}}
+ground: {texture: {choice: [grass, asphalt, concrete]}}
+)";
+  return p.string();
+}
+
+GenerateOptions options(const std::string& out, int sequences = 6, int frames = 3) {
+  GenerateOptions o;
+  o.scene_path = tiny_scene();
+  o.sequences = sequences;
+  o.frames = frames;
+  o.out_dir = out;
+  o.seed = 5;
+  o.quiet = true;
+  return o;
+}
+
+std::vector<std::string> lines(const fs::path& p) {
+  std::vector<std::string> out;
+  std::ifstream in(p);
+  for (std::string l; std::getline(in, l);) out.push_back(l);
+  return out;
+}
+
+TEST(Generate, WritesTheVocLayoutSplitBySequence) {
+  const fs::path out = fresh("layout");
+  ASSERT_EQ(run_generate(options(out.string())), 0);
+  for (const char* p : {"JPEGImages", "Annotations", "ImageSets/Main/train.txt", "ImageSets/Main/val.txt",
+                        "ImageSets/Main/test.txt", "ImageSets/Main/fold1_train.txt", "ImageSets/Main/fold1_test.txt",
+                        "ImageSets/Main/fold2_train.txt", "ImageSets/Main/fold2_test.txt", "groundtruth.jsonl",
+                        "manifest.json"})
+    EXPECT_TRUE(fs::exists(out / p)) << p;
+  EXPECT_FALSE(fs::exists(out / ".ldy-run.json"));
+  const auto records = annotations::read_records((out / "groundtruth.jsonl").string());
+  ASSERT_EQ(records.size(), 18u);
+  std::map<std::string, std::string> sequence_of;
+  for (const auto& r : records) {
+    ASSERT_TRUE(r.sequence);
+    sequence_of[fs::path(r.image).stem().string()] = *r.sequence;
+    EXPECT_TRUE(r.conditions.is_object());
+    EXPECT_TRUE(fs::exists(out / r.image)) << r.image;
+  }
+  // Each sequence sits in exactly one of train/val/test, and the folds swap.
+  std::map<std::string, std::set<std::string>> split_of_sequence;
+  size_t listed = 0;
+  for (const char* split : {"train", "val", "test"})
+    for (const auto& id : lines(out / "ImageSets/Main" / (std::string(split) + ".txt"))) {
+      split_of_sequence[sequence_of.at(id)].insert(split);
+      ++listed;
+    }
+  EXPECT_EQ(listed, records.size());
+  for (const auto& [seq, splits] : split_of_sequence) EXPECT_EQ(splits.size(), 1u) << seq;
+  EXPECT_EQ(lines(out / "ImageSets/Main/fold1_train.txt"), lines(out / "ImageSets/Main/fold2_test.txt"));
+  EXPECT_EQ(lines(out / "ImageSets/Main/fold1_test.txt"), lines(out / "ImageSets/Main/fold2_train.txt"));
+  EXPECT_EQ(run_validate(out.string()), 0);
+  // Different sequences drew different scenes.
+  std::set<std::string> resolved;
+  for (const auto& e : fs::directory_iterator(out / "sequences"))
+    if (e.path().extension() == ".json") resolved.insert(slurp(e.path()));
+  EXPECT_EQ(resolved.size(), 6u);
+}
+
+TEST(Generate, ThreeShardsMergedEqualOneRunByteForByte) {
+  const fs::path whole = fresh("whole");
+  ASSERT_EQ(run_generate(options(whole.string())), 0);
+  std::vector<std::string> shards;
+  for (int i = 0; i < 3; ++i) {
+    GenerateOptions o = options(fresh("shard" + std::to_string(i)).string());
+    o.shard_index = i;
+    o.shard_count = 3;
+    ASSERT_EQ(run_generate(o), 0);
+    shards.push_back(o.out_dir);
+  }
+  const fs::path merged = fresh("merged");
+  ASSERT_EQ(run_merge(merged.string(), shards, true), 0);
+  const auto a = tree(whole), b = tree(merged);
+  ASSERT_EQ(a.size(), b.size());
+  for (const auto& [path, bytes] : a) {
+    ASSERT_TRUE(b.count(path)) << path;
+    EXPECT_TRUE(bytes == b.at(path)) << path;
+  }
+  // A shard of another run is refused.
+  GenerateOptions other = options(fresh("other").string());
+  other.seed = 6;
+  other.shard_index = 1;
+  other.shard_count = 3;
+  ASSERT_EQ(run_generate(other), 0);
+  EXPECT_NE(run_merge(fresh("bad_merge").string(), {shards[0], other.out_dir}, true), 0);
+  // The same shard twice is refused.
+  EXPECT_NE(run_merge(fresh("twice").string(), {shards[0], shards[0]}, true), 0);
+}
+
+TEST(Generate, ResumesAfterAKillWithoutDuplicatesOrTruncatedFiles) {
+  const fs::path reference = fresh("uninterrupted");
+  ASSERT_EQ(run_generate(options(reference.string())), 0);
+  const fs::path out = fresh("killed");
+  const std::string command = std::string("LDY_TEST_KILL_AFTER_FRAMES=7 ") + LDY_BINARY +
+                              " generate --quiet --scene " + tiny_scene() +
+                              " --sequences 6 --frames 3 --seed 5 --out " + out.string();
+  const int status = std::system(command.c_str());
+  ASSERT_NE(status, 0) << "the run should have been killed";
+  EXPECT_FALSE(fs::exists(out / "manifest.json"));
+  // Without --resume the folder is refused.
+  EXPECT_NE(run_generate(options(out.string())), 0);
+  // With other options it is refused too.
+  GenerateOptions changed = options(out.string(), 6, 4);
+  changed.resume = true;
+  EXPECT_NE(run_generate(changed), 0);
+  GenerateOptions resume = options(out.string());
+  resume.resume = true;
+  ASSERT_EQ(run_generate(resume), 0);
+  const auto a = tree(reference), b = tree(out);
+  ASSERT_EQ(a.size(), b.size());
+  for (const auto& [path, bytes] : a) {
+    ASSERT_TRUE(b.count(path)) << path;
+    EXPECT_TRUE(bytes == b.at(path)) << path;
+  }
+}
+
+TEST(Generate, RefusesBadInputAndWritesNothing) {
+  const fs::path out = fresh("bad");
+  GenerateOptions o = options(out.string());
+  const fs::path bad = fs::temp_directory_path() / (unique("bad") + ".yaml");
+  std::ofstream(bad) << "camera: {widht: 3}\n";
+  o.scene_path = bad.string();
+  EXPECT_EQ(run_generate(o), 2);
+  EXPECT_FALSE(fs::exists(out));
+  o = options(out.string(), 2, 500);  // more frames than the descent has: all of them
+  o.out_dir = fresh("cap").string();
+  EXPECT_EQ(run_generate(o), 0);
+  EXPECT_EQ(annotations::read_records((fs::path(o.out_dir) / "groundtruth.jsonl").string()).size(), 2u * 66u);
+  GenerateOptions unwritable = options("/proc/ldy_no_such_place");
+  EXPECT_EQ(run_generate(unwritable), 1);
+  int i, n;
+  EXPECT_FALSE(parse_shard("3/3", i, n));
+  EXPECT_FALSE(parse_shard("1/0", i, n));
+  EXPECT_FALSE(parse_shard("a/b", i, n));
+  EXPECT_TRUE(parse_shard("2/3", i, n));
+}
+
+class Validate : public ::testing::Test {
+ protected:
+  static void SetUpTestSuite() {
+    clean_ = fresh("validate_clean");
+    ASSERT_EQ(run_generate(options(clean_.string(), 3, 2)), 0);
+  }
+  // A copy of the clean dataset to plant one defect in.
+  fs::path copy(const std::string& name) {
+    const fs::path dst = fresh("validate_" + name);
+    fs::copy(clean_, dst, fs::copy_options::recursive);
+    return dst;
+  }
+  static fs::path clean_;
+};
+fs::path Validate::clean_;
+
+std::string first_id(const fs::path& dir) { return lines(dir / "ImageSets/Main/train.txt").at(0); }
+
+TEST_F(Validate, CleanDatasetPasses) { EXPECT_EQ(run_validate(clean_.string()), 0); }
+
+TEST_F(Validate, MissingAnnotation) {
+  const fs::path d = copy("missing_xml");
+  fs::remove(d / "Annotations" / (first_id(d) + ".xml"));
+  EXPECT_EQ(run_validate(d.string()), 1);
+}
+
+TEST_F(Validate, BoxOutsideTheImage) {
+  const fs::path d = copy("box_out");
+  const fs::path xml = d / "Annotations" / (first_id(d) + ".xml");
+  auto a = annotations::read_voc(xml.string());
+  ASSERT_FALSE(a.objects.empty());
+  a.objects[0].box.xmax = a.width + 5;
+  annotations::write_voc(xml.string(), a);
+  EXPECT_EQ(run_validate(d.string()), 1);
+}
+
+TEST_F(Validate, CentreOutsideTheBox) {
+  const fs::path d = copy("centre_out");
+  auto records = annotations::read_records((d / "groundtruth.jsonl").string());
+  for (auto& r : records)
+    if (r.bbox_px && r.visible_fraction >= 1.0) {
+      (*r.center_px)[0] = (*r.bbox_px)[2] + 10.0;
+      break;
+    }
+  annotations::write_records((d / "groundtruth.jsonl").string(), records);
+  EXPECT_EQ(run_validate(d.string()), 1);
+}
+
+TEST_F(Validate, SplitListNamesAMissingImage) {
+  const fs::path d = copy("bad_list");
+  std::ofstream(d / "ImageSets/Main/val.txt", std::ios::app) << "seq9999_00000\n";
+  EXPECT_EQ(run_validate(d.string()), 1);
+}
+
+TEST_F(Validate, BrokenXmlAndSequenceLeak) {
+  const fs::path d = copy("broken_xml");
+  std::ofstream(d / "Annotations" / (first_id(d) + ".xml")) << "<annotation><filename>x";
+  EXPECT_EQ(run_validate(d.string()), 1);
+  const fs::path leak = copy("leak");
+  std::ofstream(leak / "ImageSets/Main/test.txt", std::ios::app) << first_id(leak) << "\n";
+  EXPECT_EQ(run_validate(leak.string()), 1);
+}
+
+TEST_F(Validate, ConvertsToYoloAndCoco) {
+  const fs::path yolo = fresh("yolo");
+  ASSERT_EQ(run_convert(clean_.string(), "yolo", yolo.string()), 0);
+  EXPECT_EQ(slurp(yolo / "classes.txt"), "marker\n");
+  EXPECT_TRUE(fs::exists(yolo / "data.yaml"));
+  EXPECT_TRUE(fs::exists(yolo / "labels" / (first_id(clean_) + ".txt")));
+  const fs::path coco = fresh("coco");
+  ASSERT_EQ(run_convert(clean_.string(), "coco", coco.string()), 0);
+  const auto doc = nlohmann::json::parse(slurp(coco / "instances_all.json"));
+  EXPECT_EQ(doc["images"].size(), 6u);
+  EXPECT_EQ(run_convert(clean_.string(), "darknet", fresh("bad_format").string()), 1);
+}
+
+}  // namespace
+}  // namespace ldy::tools

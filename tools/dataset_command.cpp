@@ -1,0 +1,687 @@
+#include "tools/dataset_command.h"
+
+#include <algorithm>
+#include <chrono>
+#include <csignal>
+#include <cstdio>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <future>
+#include <map>
+#include <memory>
+#include <set>
+#include <sstream>
+
+#include <unistd.h>
+
+#include <OpenImageIO/imageio.h>
+#include <nlohmann/json.hpp>
+#include <tbb/global_control.h>
+#include <tbb/task_arena.h>
+
+#include "annotations/atomic_file.h"
+#include "annotations/exporters.h"
+#include "annotations/frame_record.h"
+#include "annotations/voc.h"
+#include "render/ground_truth.h"
+#include "render/image_io.h"
+#include "render/random.h"
+#include "render/ray_scene.h"
+#include "render/renderer.h"
+#include "scenes/recipe.h"
+#include "scenes/scene_loader.h"
+
+namespace ldy::tools {
+
+namespace fs = std::filesystem;
+using nlohmann::json;
+
+namespace {
+
+constexpr const char* kRunFile = ".ldy-run.json";  // present while a run is unfinished
+
+// ---------------------------------------------------------------- planning
+
+struct SequencePlan {
+  int index = 0;
+  std::string id;          // "seq0007"
+  std::string scene_path;  // the scene file this sequence is drawn from
+  uint64_t seed = 0;
+  int image_budget = 0;    // 0: every frame of the descent
+  scenes::LoadedScene scene;
+  std::vector<int> frames;
+};
+
+std::string sequence_id(int index) {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "seq%04d", index);
+  return buf;
+}
+
+uint64_t derive_seed(uint64_t base, int index) {
+  const auto w = render::philox_words(base, render::RandomStream::kSequenceSeed, uint32_t(index), 0, 0);
+  return (uint64_t(w[0]) << 32) | w[1];
+}
+
+// `count` frames spread evenly over the descent's `total`, first and last included.
+std::vector<int> spread_frames(int total, int count) {
+  std::vector<int> frames;
+  if (count <= 0 || count >= total) {
+    for (int f = 0; f < total; ++f) frames.push_back(f);
+    return frames;
+  }
+  for (int k = 0; k < count; ++k)
+    frames.push_back(count == 1 ? 0 : int(std::lround(double(k) * (total - 1) / (count - 1))));
+  return frames;
+}
+
+// Builds every sequence's plan, loading every scene, before anything is
+// written: a bad scene or recipe stops the run with nothing on disk.
+std::vector<SequencePlan> make_plan(const GenerateOptions& o, uint64_t base_seed) {
+  std::vector<std::pair<std::string, int>> groups;  // scene, images per sequence
+  const bool recipe = scenes::is_recipe_file(o.scene_path);
+  if (recipe) {
+    if (o.frames) throw std::runtime_error("--frames does not apply to a recipe (it sets images per scene)");
+    int total = 0;
+    for (const auto& e : scenes::load_recipe(o.scene_path)) {
+      for (int j = 0; j < e.sequences; ++j)
+        groups.emplace_back(e.scene_path, e.images / e.sequences + (j < e.images % e.sequences ? 1 : 0));
+      total += e.sequences;
+    }
+    if (o.sequences && *o.sequences != total)
+      throw std::runtime_error(o.scene_path + ": the recipe has " + std::to_string(total) +
+                               " sequences; leave out --sequences or give " + std::to_string(total));
+  } else {
+    const int n = o.sequences.value_or(1);
+    for (int i = 0; i < n; ++i) groups.emplace_back(o.scene_path, o.frames.value_or(0));
+  }
+  std::vector<SequencePlan> plan;
+  for (size_t i = 0; i < groups.size(); ++i) {
+    SequencePlan s;
+    s.index = int(i);
+    s.id = sequence_id(s.index);
+    s.scene_path = groups[i].first;
+    s.image_budget = groups[i].second;
+    s.seed = derive_seed(base_seed, s.index);
+    scenes::LoadOptions load;
+    load.seed = s.seed;
+    s.scene = scenes::load_scene_file(s.scene_path, load);
+    const int total = s.scene.description.trajectory.frame_count();
+    // --frames caps a sequence; a recipe's image count must fit in it.
+    if (!recipe) s.image_budget = std::min(s.image_budget, total);
+    if (s.image_budget > total)
+      throw std::runtime_error(s.scene_path + ": sequence " + s.id + " needs " + std::to_string(s.image_budget) +
+                               " images but its descent has " + std::to_string(total) + " frames");
+    s.frames = spread_frames(total, s.image_budget);
+    plan.push_back(std::move(s));
+  }
+  return plan;
+}
+
+// ---------------------------------------------------------------- progress
+
+// A bar on a terminal; a line every ten seconds in a log.
+class Progress {
+ public:
+  Progress(int total, bool quiet) : total_(total), quiet_(quiet), tty_(::isatty(2) == 1) {}
+  void add(int n) {
+    done_ += n;
+    if (quiet_) return;
+    const double elapsed = seconds();
+    const double rate = done_ / std::max(elapsed, 1e-9);
+    const double eta = (total_ - done_) / std::max(rate, 1e-9);
+    if (tty_) {
+      const int width = 30, filled = total_ > 0 ? width * done_ / total_ : width;
+      std::fprintf(stderr, "\r[%s%s] %d/%d frames  %.1f frames/s  ETA %d:%02d ",
+                   std::string(filled, '#').c_str(), std::string(width - filled, '.').c_str(), done_,
+                   total_, rate, int(eta) / 60, int(eta) % 60);
+      if (done_ >= total_) std::fprintf(stderr, "\n");
+    } else if (elapsed - last_line_ >= 10.0 || done_ >= total_) {
+      last_line_ = elapsed;
+      std::fprintf(stderr, "ldy generate: %d/%d frames, %.1f frames/s, ETA %d s\n", done_, total_, rate, int(eta));
+    }
+  }
+
+ private:
+  double seconds() const {
+    return std::chrono::duration<double>(std::chrono::steady_clock::now() - start_).count();
+  }
+  int total_, done_ = 0;
+  bool quiet_, tty_;
+  double last_line_ = 0.0;
+  std::chrono::steady_clock::time_point start_ = std::chrono::steady_clock::now();
+};
+
+// ---------------------------------------------------------------- rendering
+
+std::string time_of_day_label(double hours) {
+  return hours < 12.0 ? "morning" : hours < 16.0 ? "afternoon" : "evening";
+}
+
+// The paper's "far" set flies 50 m to 10 m, "close" 10 m to 1 m.
+std::string distance_label(double altitude_m) { return altitude_m > 10.0 ? "far" : "close"; }
+
+json conditions_of(const render::SceneDescription& d, const annotations::FrameRecord& r, uint64_t seed) {
+  char clock[16];
+  const double h = d.lighting.time.hours;
+  std::snprintf(clock, sizeof clock, "%02d:%02d", int(h), int(std::lround((h - int(h)) * 60)) % 60);
+  char date[16];
+  std::snprintf(date, sizeof date, "%04d-%02d-%02d", d.lighting.time.year, d.lighting.time.month, d.lighting.time.day);
+  return {{"scene", d.name},
+          {"time_of_day", time_of_day_label(h)},
+          {"distance", distance_label(r.altitude_m.value_or(0.0))},
+          {"local_time", clock},
+          {"date", date},
+          {"latitude_deg", d.lighting.latitude_deg},
+          {"longitude_deg", d.lighting.longitude_deg},
+          {"sun_elevation_deg", r.sun_elevation_deg.value_or(0.0)},
+          {"sun_azimuth_deg", r.sun_azimuth_deg.value_or(0.0)},
+          {"turbidity", d.lighting.turbidity},
+          {"cloud_cover", d.lighting.cloud_cover},
+          // Camera effects (wind, shutter, ISO, fog) are not rendered yet: 0 or null.
+          {"wind_mps", 0.0},
+          {"shutter_s", nullptr},
+          {"iso", nullptr},
+          {"fog_visibility_m", nullptr},
+          {"seed", seed}};
+}
+
+std::string image_name(const SequencePlan& s, int frame) {
+  char buf[64];
+  std::snprintf(buf, sizeof buf, "%s_%05d%s", s.id.c_str(), frame,
+                render::image_extension(s.scene.description.output.format));
+  return buf;
+}
+
+std::string stem(const std::string& name) { return fs::path(name).stem().string(); }
+
+// Test hook: LDY_TEST_KILL_AFTER_FRAMES=K sends this process SIGKILL after K
+// frames are on disk, the way a crash or a pre-empted job ends.
+void maybe_kill(int frames_written) {
+  static const char* env = std::getenv("LDY_TEST_KILL_AFTER_FRAMES");
+  if (env && frames_written >= std::atoi(env)) ::kill(::getpid(), SIGKILL);
+}
+
+// Identity of a run: every sequence file carries it, so that merge can check
+// that its shards belong together.
+struct RunIdentity {
+  std::string source;  // the scene or recipe file as given
+  uint64_t base_seed = 1;
+};
+
+void render_sequence(const SequencePlan& s, const RunIdentity& run, const fs::path& out,
+                     tbb::task_arena& arena, Progress& progress, int& frames_written) {
+  const render::SceneDescription& d = s.scene.description;
+  const render::RayScene ray_scene(d);
+  const render::FrameRenderer renderer(ray_scene);
+  std::vector<annotations::FrameRecord> records;
+  std::future<void> pending;
+  for (int frame : s.frames) {
+    const std::string name = image_name(s, frame);
+    render::LinearImage image;
+    auto pixels = std::make_shared<std::vector<uint8_t>>();
+    arena.execute([&] {
+      image = renderer.render(frame);
+      *pixels = render::to_srgb8(image);
+    });
+    annotations::FrameRecord r = render::compute_ground_truth(ray_scene, renderer, frame, name);
+    r.image = "JPEGImages/" + name;
+    r.sequence = s.id;
+    r.conditions = conditions_of(d, r, s.seed);
+    annotations::FrameRecord for_voc = r;
+    for_voc.image = name;
+    const annotations::VocAnnotation voc = annotations::voc_from_record(for_voc, "JPEGImages");
+    records.push_back(r);
+    if (pending.valid()) {
+      pending.get();
+      maybe_kill(++frames_written);
+    }
+    const std::string image_path = (out / "JPEGImages" / name).string();
+    const std::string xml_path = (out / "Annotations" / (stem(name) + ".xml")).string();
+    const int w = image.width, h = image.height, q = d.output.jpeg_quality;
+    pending = std::async(std::launch::async, [=] {
+      render::write_image_rgb8(image_path, w, h, *pixels, q);
+      annotations::write_voc(xml_path, voc);
+    });
+    progress.add(1);
+  }
+  if (pending.valid()) {
+    pending.get();
+    maybe_kill(++frames_written);
+  }
+  // The sequence's parameters, then its records: the records file marks the
+  // sequence complete for --resume.
+  json params = {{"id", s.id},
+                 {"index", s.index},
+                 {"scene", s.scene_path},
+                 {"seed", s.seed},
+                 {"frames", s.frames},
+                 {"resolved_scene", s.scene.resolved_yaml},
+                 {"source", run.source},
+                 {"base_seed", run.base_seed},
+                 {"version", LDY_VERSION}};
+  annotations::write_text_atomically((out / "sequences" / (s.id + ".json")).string(), params.dump(2) + "\n");
+  annotations::write_records((out / "sequences" / (s.id + ".jsonl")).string(), records);
+}
+
+// ---------------------------------------------------------------- finalising
+
+struct SequenceOnDisk {
+  json params;
+  std::vector<annotations::FrameRecord> records;
+};
+
+std::map<std::string, SequenceOnDisk> read_sequences(const fs::path& dir) {
+  std::map<std::string, SequenceOnDisk> out;
+  if (!fs::is_directory(dir / "sequences")) return out;
+  for (const auto& e : fs::directory_iterator(dir / "sequences")) {
+    if (e.path().extension() != ".jsonl") continue;
+    const fs::path params_path = fs::path(e.path()).replace_extension(".json");
+    if (!fs::exists(params_path)) continue;
+    SequenceOnDisk s;
+    std::ifstream in(params_path);
+    try {
+      s.params = json::parse(in);
+    } catch (const json::exception& ex) {
+      throw std::runtime_error(params_path.string() + ": not valid JSON: " + ex.what());
+    }
+    s.records = annotations::read_records(e.path().string());
+    out[e.path().stem().string()] = std::move(s);
+  }
+  return out;
+}
+
+// Splits are made per scene, by sequence, never by frame: each scene's
+// sequences are ordered by a Philox draw of (base seed, index) and dealt out
+// 70/15/15 to train/val/test, and halved into the paper's two folds.
+struct Assignment {
+  std::string split;
+  int fold = 1;  // 1: the first half (fold1_train, fold2_test); 2: the second
+};
+
+std::map<std::string, Assignment> assign_splits(const std::map<std::string, SequenceOnDisk>& seqs,
+                                                uint64_t base_seed) {
+  std::map<std::string, std::vector<std::pair<double, std::string>>> by_scene;
+  for (const auto& [id, s] : seqs) {
+    const int index = s.params.at("index").get<int>();
+    const double u = render::philox_uniform4(base_seed, render::RandomStream::kDatasetSplit, uint32_t(index), 0, 0)[0];
+    by_scene[s.params.at("scene").get<std::string>()].emplace_back(u, id);
+  }
+  std::map<std::string, Assignment> out;
+  for (auto& [scene, members] : by_scene) {
+    std::sort(members.begin(), members.end());
+    const int n = int(members.size());
+    int n_test = int(std::lround(0.15 * n)), n_val = int(std::lround(0.15 * n));
+    if (n >= 3) n_test = std::max(n_test, 1), n_val = std::max(n_val, 1);
+    if (n == 2) n_test = 1, n_val = 0;
+    for (int i = 0; i < n; ++i) {
+      Assignment a;
+      a.split = i < n - n_test - n_val ? "train" : i < n - n_test ? "val" : "test";
+      a.fold = i < (n + 1) / 2 ? 1 : 2;
+      out[members[i].second] = a;
+    }
+  }
+  return out;
+}
+
+// Writes groundtruth.jsonl, ImageSets/Main/*.txt and manifest.json from the
+// sequences on disk: the same sequences always give the same bytes, however
+// many shards rendered them.
+void finalize(const fs::path& dir) {
+  const auto seqs = read_sequences(dir);
+  if (seqs.empty()) throw std::runtime_error(dir.string() + ": no finished sequence to list");
+  const uint64_t base_seed = seqs.begin()->second.params.at("base_seed").get<uint64_t>();
+  const std::string source = seqs.begin()->second.params.at("source").get<std::string>();
+  const auto assignment = assign_splits(seqs, base_seed);
+  std::vector<annotations::FrameRecord> all;
+  std::map<std::string, std::vector<std::string>> lists;
+  json manifest_sequences = json::array();
+  for (const auto& [id, s] : seqs) {
+    const Assignment& a = assignment.at(id);
+    for (const auto& r : s.records) {
+      all.push_back(r);
+      const std::string image_id = stem(r.image);
+      lists[a.split].push_back(image_id);
+      lists[a.fold == 1 ? "fold1_train" : "fold1_test"].push_back(image_id);
+      lists[a.fold == 1 ? "fold2_test" : "fold2_train"].push_back(image_id);
+    }
+    json entry = s.params;
+    entry["split"] = a.split;
+    entry["fold"] = a.fold;
+    entry["images"] = s.records.size();
+    manifest_sequences.push_back(entry);
+  }
+  annotations::write_records((dir / "groundtruth.jsonl").string(), all);
+  fs::create_directories(dir / "ImageSets" / "Main");
+  for (const char* name : {"train", "val", "test", "fold1_train", "fold1_test", "fold2_train", "fold2_test"}) {
+    std::string text;
+    for (const auto& id : lists[name]) text += id + "\n";
+    annotations::write_text_atomically((dir / "ImageSets" / "Main" / (std::string(name) + ".txt")).string(), text);
+  }
+  json manifest = {{"program", "ldy"},
+                   {"version", LDY_VERSION},
+                   {"source", source},
+                   {"base_seed", base_seed},
+                   {"images", all.size()},
+                   {"sequences", manifest_sequences}};
+  annotations::write_text_atomically((dir / "manifest.json").string(), manifest.dump(2) + "\n");
+}
+
+void remove_stale_temporaries(const fs::path& dir) {
+  std::error_code ec;
+  for (const auto& e : fs::recursive_directory_iterator(dir, ec)) {
+    const std::string name = e.path().filename().string();
+    if (e.is_regular_file() && name.size() > 1 && name[0] == '.' && name.find(".tmp.") != std::string::npos)
+      fs::remove(e.path(), ec);
+  }
+}
+
+bool has_entries(const fs::path& dir) {
+  std::error_code ec;
+  return fs::is_directory(dir, ec) && !fs::is_empty(dir, ec);
+}
+
+}  // namespace
+
+bool parse_shard(const std::string& text, int& index, int& count) {
+  int i, n;
+  char tail;
+  if (std::sscanf(text.c_str(), "%d/%d%c", &i, &n, &tail) != 2 || n < 1 || i < 0 || i >= n) return false;
+  index = i;
+  count = n;
+  return true;
+}
+
+int run_generate(const GenerateOptions& o) {
+  const uint64_t base_seed = o.seed.value_or(1);
+  std::vector<SequencePlan> plan;
+  try {
+    if (o.sequences && *o.sequences < 1) throw std::runtime_error("--sequences must be at least 1");
+    if (o.frames && *o.frames < 1) throw std::runtime_error("--frames must be at least 1");
+    plan = make_plan(o, base_seed);
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "ldy generate: %s\n", e.what());
+    return 2;
+  }
+  const fs::path out(o.out_dir);
+  const json run = {{"source", o.scene_path}, {"base_seed", base_seed}, {"sequences", plan.size()},
+                    {"frames", o.frames ? json(*o.frames) : json(nullptr)},
+                    {"shard", std::to_string(o.shard_index) + "/" + std::to_string(o.shard_count)}};
+  if (has_entries(out)) {
+    if (!o.resume) {
+      std::fprintf(stderr, "ldy generate: %s is not empty (add --resume to continue an interrupted run)\n",
+                   out.c_str());
+      return 2;
+    }
+    std::ifstream in(out / kRunFile);
+    json previous;
+    if (in) {
+      try {
+        previous = json::parse(in);
+      } catch (const json::exception&) {
+      }
+    }
+    if (!in && fs::exists(out / "manifest.json")) {
+      std::fprintf(stderr, "ldy generate: %s is already complete\n", out.c_str());
+      return 0;
+    }
+    if (previous != run) {
+      std::fprintf(stderr, "ldy generate: %s was started with other options (%s); resume with the same ones\n",
+                   out.c_str(), previous.is_null() ? "unknown" : previous.dump().c_str());
+      return 2;
+    }
+  }
+
+  const int threads = o.threads > 0 ? o.threads : int(tbb::info::default_concurrency());
+  tbb::global_control parallelism(tbb::global_control::max_allowed_parallelism, size_t(threads));
+  tbb::task_arena arena(threads);
+  try {
+    for (const char* sub : {"JPEGImages", "Annotations", "sequences", "ImageSets/Main"}) {
+      std::error_code ec;
+      fs::create_directories(out / sub, ec);
+      if (ec) throw std::runtime_error((out / sub).string() + ": cannot create folder: " + ec.message());
+    }
+    annotations::write_text_atomically((out / kRunFile).string(), run.dump() + "\n");
+    remove_stale_temporaries(out);
+    const auto done = read_sequences(out);
+    std::vector<const SequencePlan*> todo;
+    int total_frames = 0;
+    for (const SequencePlan& s : plan) {
+      if (s.index % o.shard_count != o.shard_index || done.count(s.id)) continue;
+      todo.push_back(&s);
+      total_frames += int(s.frames.size());
+    }
+    Progress progress(total_frames, o.quiet);
+    int frames_written = 0;
+    const RunIdentity identity{o.scene_path, base_seed};
+    for (const SequencePlan* s : todo) render_sequence(*s, identity, out, arena, progress, frames_written);
+    finalize(out);
+    fs::remove(out / kRunFile);
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "ldy generate: %s\n", e.what());
+    return 1;
+  }
+  return 0;
+}
+
+int run_merge(const std::string& out_dir, const std::vector<std::string>& shard_dirs, bool quiet) {
+  const fs::path out(out_dir);
+  try {
+    if (shard_dirs.empty()) throw std::runtime_error("no shard folders given");
+    if (has_entries(out)) throw std::runtime_error(out.string() + " is not empty");
+    std::optional<json> identity;
+    std::map<std::string, fs::path> seen;
+    for (const auto& shard : shard_dirs) {
+      const fs::path dir(shard);
+      if (fs::exists(dir / kRunFile)) throw std::runtime_error(shard + ": the shard's run is not finished");
+      if (!fs::exists(dir / "manifest.json")) throw std::runtime_error(shard + ": no manifest.json: not an ldy dataset");
+      for (const auto& [id, s] : read_sequences(dir)) {
+        const json who = {{"source", s.params.at("source")}, {"base_seed", s.params.at("base_seed")}};
+        if (!identity) identity = who;
+        if (who != *identity)
+          throw std::runtime_error(shard + ": sequence " + id + " comes from another run (" + who.dump() +
+                                   " vs " + identity->dump() + ")");
+        if (seen.count(id)) throw std::runtime_error(shard + ": sequence " + id + " is also in " + seen[id].string());
+        seen[id] = dir;
+      }
+    }
+    for (const char* sub : {"JPEGImages", "Annotations", "sequences"}) fs::create_directories(out / sub);
+    int copied = 0;
+    for (const auto& [id, dir] : seen) {
+      for (const char* ext : {".json", ".jsonl"})
+        fs::copy_file(dir / "sequences" / (id + ext), out / "sequences" / (id + ext));
+      for (const auto& r : annotations::read_records((dir / "sequences" / (id + ".jsonl")).string())) {
+        const std::string name = fs::path(r.image).filename().string();
+        fs::copy_file(dir / "JPEGImages" / name, out / "JPEGImages" / name);
+        fs::copy_file(dir / "Annotations" / (stem(name) + ".xml"), out / "Annotations" / (stem(name) + ".xml"));
+        ++copied;
+      }
+    }
+    finalize(out);
+    if (!quiet) std::fprintf(stderr, "ldy merge: %zu sequences, %d images into %s\n", seen.size(), copied, out.c_str());
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "ldy merge: %s\n", e.what());
+    return 1;
+  }
+  return 0;
+}
+
+int run_validate(const std::string& dir_text) {
+  const fs::path dir(dir_text);
+  std::vector<std::string> defects;
+  auto defect = [&](const std::string& what) { defects.push_back(what); };
+  if (!fs::is_directory(dir / "JPEGImages")) defect((dir / "JPEGImages").string() + ": missing folder");
+  if (!fs::is_directory(dir / "Annotations")) defect((dir / "Annotations").string() + ": missing folder");
+  std::map<std::string, fs::path> images, annotations_by_id;
+  if (defects.empty()) {
+    for (const auto& e : fs::directory_iterator(dir / "JPEGImages"))
+      if (e.is_regular_file()) images[e.path().stem().string()] = e.path();
+    for (const auto& e : fs::directory_iterator(dir / "Annotations"))
+      if (e.is_regular_file() && e.path().extension() == ".xml") annotations_by_id[e.path().stem().string()] = e.path();
+  }
+  for (const auto& [id, path] : images)
+    if (!annotations_by_id.count(id)) defect(path.string() + ": image has no annotation");
+  std::map<std::string, int> objects_per_class;
+  std::map<std::string, annotations::VocAnnotation> vocs;
+  for (const auto& [id, path] : annotations_by_id) {
+    if (!images.count(id)) defect(path.string() + ": annotation has no image");
+    annotations::VocAnnotation a;
+    try {
+      a = annotations::read_voc(path.string());
+    } catch (const std::exception& e) {
+      defect(e.what());
+      continue;
+    }
+    vocs[id] = a;
+    if (images.count(id)) {
+      auto input = OIIO::ImageInput::open(images[id].string());
+      if (!input) {
+        defect(images[id].string() + ": unreadable image");
+      } else if (input->spec().width != a.width || input->spec().height != a.height) {
+        defect(path.string() + ": size " + std::to_string(a.width) + "x" + std::to_string(a.height) +
+               " but the image is " + std::to_string(input->spec().width) + "x" + std::to_string(input->spec().height));
+      }
+    }
+    for (const auto& o : a.objects) {
+      ++objects_per_class[o.name];
+      const auto& b = o.box;
+      if (b.xmin < 1 || b.ymin < 1 || b.xmax > a.width || b.ymax > a.height || b.xmin > b.xmax || b.ymin > b.ymax)
+        defect(path.string() + ": object '" + o.name + "' box [" + std::to_string(b.xmin) + ", " +
+               std::to_string(b.ymin) + ", " + std::to_string(b.xmax) + ", " + std::to_string(b.ymax) +
+               "] is not inside the " + std::to_string(a.width) + "x" + std::to_string(a.height) + " image");
+    }
+  }
+  // Split lists name existing images.
+  std::map<std::string, std::set<std::string>> list_members;
+  if (fs::is_directory(dir / "ImageSets" / "Main")) {
+    for (const auto& e : fs::directory_iterator(dir / "ImageSets" / "Main")) {
+      if (e.path().extension() != ".txt") continue;
+      std::ifstream in(e.path());
+      std::string line;
+      int n = 0;
+      while (std::getline(in, line)) {
+        ++n;
+        const std::string id = line.substr(0, line.find_first_of(" \t\r"));
+        if (id.empty()) continue;
+        list_members[e.path().stem().string()].insert(id);
+        if (!images.count(id) || !annotations_by_id.count(id))
+          defect(e.path().string() + ":" + std::to_string(n) + ": '" + id + "' has no image or annotation");
+      }
+    }
+  } else {
+    defect((dir / "ImageSets" / "Main").string() + ": missing folder");
+  }
+  // Our ground truth, where present: centres inside boxes, sequences not split.
+  std::map<std::string, int> per_condition;
+  if (fs::exists(dir / "groundtruth.jsonl")) {
+    std::vector<annotations::FrameRecord> records;
+    try {
+      records = annotations::read_records((dir / "groundtruth.jsonl").string());
+    } catch (const std::exception& e) {
+      defect(e.what());
+    }
+    std::map<std::string, std::string> sequence_of;
+    for (size_t i = 0; i < records.size(); ++i) {
+      const auto& r = records[i];
+      const std::string id = stem(r.image);
+      const std::string where = (dir / "groundtruth.jsonl").string() + ":" + std::to_string(i + 1);
+      if (!images.count(id)) defect(where + ": '" + r.image + "' is not in JPEGImages");
+      if (r.sequence) sequence_of[id] = *r.sequence;
+      if (r.conditions.is_object())
+        ++per_condition[r.conditions.value("time_of_day", "?") + "-" + r.conditions.value("distance", "?")];
+      if (r.center_px && r.bbox_px) {
+        const auto& c = *r.center_px;
+        const auto& b = *r.bbox_px;
+        if (r.visible_fraction >= 1.0 && (c[0] < b[0] || c[0] > b[2] || c[1] < b[1] || c[1] > b[3]))
+          defect(where + ": center_px (" + std::to_string(c[0]) + ", " + std::to_string(c[1]) +
+                 ") lies outside bbox_px");
+      }
+      if (vocs.count(id) && r.bbox_px && vocs[id].objects.empty())
+        defect(where + ": a visible marker but the annotation has no object");
+    }
+    for (const auto& [a, b] : {std::pair<const char*, const char*>{"train", "test"}, {"train", "val"},
+                               {"val", "test"}, {"fold1_train", "fold1_test"}, {"fold2_train", "fold2_test"}}) {
+      std::set<std::string> seqs_a;
+      for (const auto& id : list_members[a])
+        if (sequence_of.count(id)) seqs_a.insert(sequence_of[id]);
+      std::set<std::string> leaked;
+      for (const auto& id : list_members[b])
+        if (sequence_of.count(id) && seqs_a.count(sequence_of[id])) leaked.insert(sequence_of[id]);
+      for (const auto& s : leaked) defect(std::string("sequence ") + s + " is in both " + a + " and " + b);
+    }
+  }
+  std::printf("%s: %zu images, %zu annotations\n", dir.c_str(), images.size(), annotations_by_id.size());
+  for (const auto& [name, n] : objects_per_class) std::printf("  objects '%s': %d\n", name.c_str(), n);
+  for (const auto& [name, n] : list_members) std::printf("  list %s: %zu images\n", name.c_str(), n.size());
+  for (const auto& [name, n] : per_condition) std::printf("  condition %s: %d images\n", name.c_str(), n);
+  for (const auto& d : defects) std::printf("DEFECT %s\n", d.c_str());
+  std::printf("%zu defects\n", defects.size());
+  return defects.empty() ? 0 : 1;
+}
+
+int run_convert(const std::string& dir_text, const std::string& format, const std::string& out_text) {
+  const fs::path dir(dir_text), out(out_text);
+  try {
+    if (format != "yolo" && format != "coco") throw std::runtime_error("--to must be yolo or coco");
+    std::map<std::string, annotations::FrameRecord> records;
+    if (fs::exists(dir / "groundtruth.jsonl"))
+      for (auto& r : annotations::read_records((dir / "groundtruth.jsonl").string())) records[stem(r.image)] = r;
+    std::map<std::string, annotations::DatasetImage> images;
+    if (!fs::is_directory(dir / "Annotations")) throw std::runtime_error((dir / "Annotations").string() + ": missing folder");
+    for (const auto& e : fs::directory_iterator(dir / "Annotations")) {
+      if (e.path().extension() != ".xml") continue;
+      annotations::DatasetImage im;
+      im.id = e.path().stem().string();
+      im.voc = annotations::read_voc(e.path().string());
+      for (const auto& o : im.voc.objects)
+        if (o.name != "marker") throw std::runtime_error(e.path().string() + ": class '" + o.name + "' is not 'marker'");
+      auto it = records.find(im.id);
+      im.record = it == records.end() ? nullptr : &it->second;
+      images[im.id] = im;
+    }
+    if (images.empty()) throw std::runtime_error(dir_text + ": no annotations");
+    std::map<std::string, std::vector<std::string>> splits;
+    for (const char* name : {"train", "val", "test"}) {
+      std::ifstream in(dir / "ImageSets" / "Main" / (std::string(name) + ".txt"));
+      std::string id;
+      while (in >> id) {
+        if (!images.count(id)) throw std::runtime_error(std::string(name) + ".txt: '" + id + "' has no annotation");
+        splits[name].push_back(id);
+      }
+    }
+    fs::create_directories(out);
+    if (format == "yolo") {
+      fs::create_directories(out / "labels");
+      for (const auto& [id, im] : images)
+        annotations::write_text_atomically((out / "labels" / (id + ".txt")).string(), annotations::yolo_label_text(im.voc));
+      annotations::write_text_atomically((out / "classes.txt").string(), "marker\n");
+      std::string yaml = "# Ultralytics data file\npath: " + fs::absolute(dir).string() + "\n";
+      for (const auto& [name, ids] : splits) {
+        std::string text;
+        for (const auto& id : ids) text += fs::absolute(dir / "JPEGImages" / images[id].voc.filename).string() + "\n";
+        annotations::write_text_atomically((out / (name + ".txt")).string(), text);
+        yaml += name + ": " + fs::absolute(out / (name + ".txt")).string() + "\n";
+      }
+      yaml += "names:\n  0: marker\n";
+      annotations::write_text_atomically((out / "data.yaml").string(), yaml);
+    } else {
+      auto write = [&](const std::string& name, const std::vector<std::string>& ids) {
+        std::vector<const annotations::DatasetImage*> list;
+        for (const auto& id : ids) list.push_back(&images.at(id));
+        annotations::write_text_atomically((out / ("instances_" + name + ".json")).string(),
+                                           annotations::coco_document(list).dump() + "\n");
+      };
+      std::vector<std::string> all;
+      for (const auto& [id, im] : images) all.push_back(id);
+      write("all", all);
+      for (const auto& [name, ids] : splits) write(name, ids);
+    }
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "ldy convert: %s\n", e.what());
+    return 1;
+  }
+  return 0;
+}
+
+}  // namespace ldy::tools
