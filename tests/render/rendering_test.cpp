@@ -155,6 +155,28 @@ TEST(Rendering, ProceduralFamiliesDifferAndFollowTheSeed) {
   EXPECT_LT(means[1], 0.5 * means[2]);
 }
 
+// Lattice noise built on a permutation table repeats every 256 cells; ours
+// hashes the cell itself, so no shift by a power-of-two number of cells (of
+// any octave, the largest being 16 m) maps the texture onto itself.
+TEST(Rendering, ProceduralGroundDoesNotTile) {
+  for (GroundFamily family : {GroundFamily::kGrass, GroundFamily::kSoil, GroundFamily::kAsphalt}) {
+    GroundTextureSpec spec;
+    spec.family = family;
+    const auto texture = make_ground_texture(spec, 3);
+    for (double period : {256.0, 512.0, 1024.0, 4096.0}) {
+      double difference = 0.0, level = 0.0;
+      for (int i = 0; i < 200; ++i) {
+        const double x = 0.37 * i, y = 0.11 * i;
+        const Eigen::Array3f a = texture->albedo_at(x, y, 0.005);
+        const Eigen::Array3f b = texture->albedo_at(x + 16.0 * period, y, 0.005);
+        difference += std::abs(a[1] - b[1]);
+        level += a[1];
+      }
+      EXPECT_GT(difference / level, 0.05) << ground_family_name(family) << " repeats at " << period;
+    }
+  }
+}
+
 TEST(Rendering, HeightFieldReliefShowsAndKeepsTheMarkerPadFlat) {
   SceneDescription scene = small(still_scene(30.0));
   scene.ground.shape = GroundShape::kHeightField;
