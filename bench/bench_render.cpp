@@ -39,8 +39,9 @@ void BM_RenderFrame(benchmark::State& state) {
   const render::RayScene ray_scene(scene);
   const render::FrameRenderer renderer(ray_scene);
   int64_t i = 0;
+  render::LinearImage image;
   for (auto _ : state) {
-    render::LinearImage image = renderer.render(frame_for(scene, i++));
+    renderer.render(frame_for(scene, i++), image);
     benchmark::DoNotOptimize(image.rgb.data());
   }
   state.counters["frames/s"] = benchmark::Counter(double(state.iterations()), benchmark::Counter::kIsRate);
@@ -57,8 +58,9 @@ void BM_RenderAndWriteFrame(benchmark::State& state) {
   std::filesystem::create_directories(dir);
   const std::string path = (dir / (std::string("frame") + render::image_extension(scene.output.format))).string();
   int64_t i = 0;
+  render::LinearImage image;
   for (auto _ : state) {
-    const render::LinearImage image = renderer.render(frame_for(scene, i++));
+    renderer.render(frame_for(scene, i++), image);
     render::write_image_rgb8(path, image.width, image.height, render::to_srgb8(image),
                              scene.output.jpeg_quality);
   }

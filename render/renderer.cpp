@@ -60,11 +60,17 @@ PinholeCamera FrameRenderer::camera(int frame) const {
 }
 
 LinearImage FrameRenderer::render(int frame) const {
-  const SceneDescription& d = scene_.description();
   LinearImage image;
+  render(frame, image);
+  return image;
+}
+
+void FrameRenderer::render(int frame, LinearImage& image) const {
+  const SceneDescription& d = scene_.description();
   image.width = d.camera.width;
   image.height = d.camera.height;
-  image.rgb.assign(size_t(image.width) * image.height * 3, 0.0f);
+  // Every pixel is written below: a buffer of the right size is reused as it is.
+  image.rgb.resize(size_t(image.width) * image.height * 3);
   const PinholeCamera cam = camera(frame);
   const int tile = std::max(4, d.render.tile_size_px / 4 * 4);
   const int tiles_x = (image.width + tile - 1) / tile, tiles_y = (image.height + tile - 1) / tile;
@@ -76,7 +82,6 @@ LinearImage FrameRenderer::render(int frame) const {
                                       std::min(image.width, (tx + 1) * tile),
                                       std::min(image.height, (ty + 1) * tile), image);
                     });
-  return image;
 }
 
 namespace {

@@ -31,6 +31,9 @@ class FrameRenderer {
   // Renders one frame on the calling thread's TBB arena (its concurrency is the
   // --threads setting). The result is the same for any thread count.
   LinearImage render(int frame) const;
+  // The same into `image`, reusing its buffer when the size matches (no
+  // allocation or page faults per frame in a sequence).
+  void render(int frame, LinearImage& image) const;
 
   PinholeCamera camera(int frame) const;
   const SkyLight& sky() const { return sky_; }

@@ -217,12 +217,12 @@ void render_sequence(const SequencePlan& s, const RunIdentity& run, const fs::pa
   const render::FrameRenderer renderer(ray_scene);
   std::vector<annotations::FrameRecord> records;
   std::future<void> pending;
+  render::LinearImage image;  // reused frame to frame
   for (int frame : s.frames) {
     const std::string name = image_name(s, frame);
-    render::LinearImage image;
     auto pixels = std::make_shared<std::vector<uint8_t>>();
     arena.execute([&] {
-      image = renderer.render(frame);
+      renderer.render(frame, image);
       *pixels = render::to_srgb8(image);
     });
     annotations::FrameRecord r = render::compute_ground_truth(ray_scene, renderer, frame, name);

@@ -87,15 +87,15 @@ int run_render(const RenderOptions& options) {
     std::vector<annotations::FrameRecord> records;
     records.reserve(frames.size());
     std::future<void> pending_write;
+    render::LinearImage image;  // reused frame to frame
     const auto start = std::chrono::steady_clock::now();
     for (size_t i = 0; i < frames.size(); ++i) {
       const int frame = frames[i];
       char name[64];
       std::snprintf(name, sizeof name, "frame_%05d%s", frame, render::image_extension(scene.output.format));
-      render::LinearImage image;
       auto pixels = std::make_shared<std::vector<uint8_t>>();
       arena.execute([&] {
-        image = renderer.render(frame);
+        renderer.render(frame, image);
         *pixels = render::to_srgb8(image);
       });
       records.push_back(render::compute_ground_truth(ray_scene, renderer, frame, name));
