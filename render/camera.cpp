@@ -8,6 +8,25 @@ namespace {
 constexpr double kDegToRad = M_PI / 180.0;
 }
 
+Eigen::Vector2d LensDistortion::distort(const Eigen::Vector2d& p) const {
+  const double x = p.x(), y = p.y(), r2 = x * x + y * y;
+  const double radial = 1.0 + k1 * r2 + k2 * r2 * r2;
+  return Eigen::Vector2d(x * radial + 2.0 * p1 * x * y + p2 * (r2 + 2.0 * x * x),
+                         y * radial + p1 * (r2 + 2.0 * y * y) + 2.0 * p2 * x * y);
+}
+
+Eigen::Vector2d LensDistortion::undistort(const Eigen::Vector2d& d) const {
+  Eigen::Vector2d p = d;
+  for (int i = 0; i < 20; ++i) {
+    const double x = p.x(), y = p.y(), r2 = x * x + y * y;
+    const double radial = 1.0 + k1 * r2 + k2 * r2 * r2;
+    const Eigen::Vector2d tangential(2.0 * p1 * x * y + p2 * (r2 + 2.0 * x * x),
+                                     p1 * (r2 + 2.0 * y * y) + 2.0 * p2 * x * y);
+    p = (d - tangential) / radial;
+  }
+  return p;
+}
+
 double CameraIntrinsics::focal_px() const {
   double half_extent = 0.0;
   switch (fov_axis) {
@@ -69,14 +88,15 @@ Eigen::Vector3d PinholeCamera::to_camera(const Eigen::Vector3d& point_world) con
 std::optional<Eigen::Vector2d> PinholeCamera::project(const Eigen::Vector3d& point_world) const {
   const Eigen::Vector3d p = to_camera(point_world);
   if (p.z() <= 1e-9) return std::nullopt;
-  return Eigen::Vector2d(focal_px_ * p.x() / p.z() + intrinsics_.cx(),
-                         focal_px_ * p.y() / p.z() + intrinsics_.cy());
+  Eigen::Vector2d n(p.x() / p.z(), p.y() / p.z());
+  if (intrinsics_.distortion.enabled()) n = intrinsics_.distortion.distort(n);
+  return Eigen::Vector2d(focal_px_ * n.x() + intrinsics_.cx(), focal_px_ * n.y() + intrinsics_.cy());
 }
 
 Eigen::Vector3d PinholeCamera::ray_direction(double u, double v) const {
-  const Eigen::Vector3d d_cam((u - intrinsics_.cx()) / focal_px_, (v - intrinsics_.cy()) / focal_px_,
-                              1.0);
-  return pose_.world_from_cam * d_cam;
+  Eigen::Vector2d n((u - intrinsics_.cx()) / focal_px_, (v - intrinsics_.cy()) / focal_px_);
+  if (intrinsics_.distortion.enabled()) n = intrinsics_.distortion.undistort(n);
+  return pose_.world_from_cam * Eigen::Vector3d(n.x(), n.y(), 1.0);
 }
 
 }  // namespace ldy::render

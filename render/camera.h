@@ -11,11 +11,25 @@ namespace ldy::render {
 
 enum class FovAxis { kDiagonal, kHorizontal, kVertical };
 
+// Brown-Conrady lens distortion on normalised coordinates (x, y) = (X/Z, Y/Z):
+//   r^2 = x^2 + y^2,  radial = 1 + k1 r^2 + k2 r^4,
+//   x_d = x radial + 2 p1 x y + p2 (r^2 + 2 x^2),
+//   y_d = y radial + p1 (r^2 + 2 y^2) + 2 p2 x y   (OpenCV's convention).
+struct LensDistortion {
+  double k1 = 0.0, k2 = 0.0, p1 = 0.0, p2 = 0.0;
+  bool enabled() const { return k1 != 0.0 || k2 != 0.0 || p1 != 0.0 || p2 != 0.0; }
+  Eigen::Vector2d distort(const Eigen::Vector2d& undistorted) const;
+  // Inverse by fixed-point iteration (converges for the mild distortion of
+  // drone cameras, |k1| < 0.5); exact to ~1e-9 after 20 steps.
+  Eigen::Vector2d undistort(const Eigen::Vector2d& distorted) const;
+};
+
 struct CameraIntrinsics {
   int width = 1280;          // image width in pixels
   int height = 720;          // image height in pixels
   double fov_deg = 94.0;     // field of view measured on fov_axis
   FovAxis fov_axis = FovAxis::kDiagonal;
+  LensDistortion distortion; // none by default
 
   // Focal length in pixels implied by the FOV. Diagonal 94 deg on 1280x720 gives 684.7.
   double focal_px() const;
@@ -53,14 +67,17 @@ class PinholeCamera {
   const CameraPose& pose() const { return pose_; }
   double focal_px() const { return focal_px_; }
 
-  // Projects a world point to pixels; nullopt if it is not in front of the camera.
+  // Projects a world point to pixels, through the lens distortion; nullopt if
+  // it is not in front of the camera.
   std::optional<Eigen::Vector2d> project(const Eigen::Vector3d& point_world) const;
   Eigen::Vector3d to_camera(const Eigen::Vector3d& point_world) const;
 
-  // Unnormalised world-space ray direction through continuous pixel (u, v):
-  // its camera-frame z component is 1, so a ray parameter t is depth along the axis.
+  // Unnormalised world-space ray direction through continuous pixel (u, v),
+  // undoing the lens distortion: its camera-frame z component is 1, so a ray
+  // parameter t is depth along the axis.
   Eigen::Vector3d ray_direction(double u, double v) const;
-  // d(ray_direction)/du and /dv, used for ray differentials.
+  // d(ray_direction)/du and /dv of the undistorted pinhole, for ray
+  // differentials (texture footprints; distortion changes them by a few %).
   Eigen::Vector3d ray_direction_du() const { return du_world_; }
   Eigen::Vector3d ray_direction_dv() const { return dv_world_; }
 

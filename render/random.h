@@ -19,6 +19,7 @@ enum class RandomStream : uint32_t {
   kHeightField = 5,
   kSequenceSeed = 6,
   kDatasetSplit = 7,
+  kSensorNoise = 8,
 };
 
 // Four raw 32-bit words for the counter (a, b, c) under (seed, stream).

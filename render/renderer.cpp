@@ -53,6 +53,14 @@ FrameRenderer::FrameRenderer(const RayScene& scene)
   const Rgb reference = r.white_balance == WhiteBalance::kAuto ? horizontal : daylight_reference();
   if (luminance(reference) > 0.0) balance = luminance(reference) / reference.max(1e-9);
   gain_ = scale * balance;
+  // Airlight: the horizon sky's mean radiance (one degree up, eight azimuths).
+  airlight_ = Rgb::Zero();
+  for (int i = 0; i < 8; ++i) {
+    const double az = i * M_PI / 4.0, el = M_PI / 180.0;
+    airlight_ += sky_.sky_radiance(Eigen::Vector3d(std::cos(az) * std::cos(el), std::sin(az) * std::cos(el),
+                                                   std::sin(el)));
+  }
+  airlight_ *= gain_ / 8.0;
 }
 
 PinholeCamera FrameRenderer::camera(int frame) const {
@@ -82,6 +90,59 @@ void FrameRenderer::render(int frame, LinearImage& image) const {
                                       std::min(image.width, (tx + 1) * tile),
                                       std::min(image.height, (ty + 1) * tile), image);
                     });
+  if (d.sensor.noise) add_sensor_noise(frame, image);
+}
+
+namespace {
+
+// A Poisson draw: Knuth's product of uniforms below a mean of 30, the
+// Gaussian limit N(mean, mean) above (its error there is under 1 % in the
+// variance). Uniforms come from Philox counters (frame, pixel, channel, draw).
+double poisson(double mean, uint64_t seed, uint32_t frame, uint32_t pixel, uint32_t channel,
+               double& gaussian_out) {
+  uint32_t draw = 0;
+  auto next4 = [&] { return philox_uniform4(seed, RandomStream::kSensorNoise, frame, pixel, (channel << 24) | draw++); };
+  const auto first = next4();
+  // The read noise's Gaussian from the same draw (Box-Muller).
+  gaussian_out = std::sqrt(-2.0 * std::log(1.0 - first[0])) * std::cos(2.0 * M_PI * first[1]);
+  if (mean >= 30.0) {
+    const double g = std::sqrt(-2.0 * std::log(1.0 - first[2])) * std::cos(2.0 * M_PI * first[3]);
+    return std::max(0.0, std::round(mean + std::sqrt(mean) * g));
+  }
+  const double limit = std::exp(-mean);
+  double product = 1.0;
+  int count = -1;
+  std::array<double, 4> u = first;
+  int used = 2;
+  do {
+    if (used == 4) {
+      u = next4();
+      used = 0;
+    }
+    product *= 1.0 - u[used++];
+    ++count;
+  } while (product > limit);
+  return count;
+}
+
+}  // namespace
+
+void FrameRenderer::add_sensor_noise(int frame, LinearImage& image) const {
+  const SensorSpec& sensor = scene_.description().sensor;
+  const double per_unit = sensor.electrons_per_unit();
+  const uint64_t seed = scene_.description().seed;
+  tbb::parallel_for(0, image.height, [&](int y) {
+    for (int x = 0; x < image.width; ++x) {
+      const uint32_t pixel = uint32_t(y) * uint32_t(image.width) + uint32_t(x);
+      for (int c = 0; c < 3; ++c) {
+        float& value = image.at(x, y, c);
+        const double electrons = std::clamp(double(value), 0.0, 1.0) * per_unit;
+        double read = 0.0;
+        const double shot = poisson(electrons, seed, uint32_t(frame), pixel, uint32_t(c), read);
+        value = float((shot + sensor.read_noise_e * read) / per_unit);
+      }
+    }
+  });
 }
 
 namespace {
@@ -151,6 +212,11 @@ void FrameRenderer::render_tile(int frame, const PinholeCamera& cam, int x0, int
   const float mx = float(marker_centre.x()), my = float(marker_centre.y());
   const unsigned marker_geom = scene_.marker_geometry(), boxes_geom = scene_.boxes_geometry();
   const float inf = std::numeric_limits<float>::infinity();
+  const bool distorted = d.camera.distortion.enabled();
+  // Koschmieder: extinction 3.912 / V per metre of the ray's length.
+  const bool fog = d.atmosphere.fog_visibility_m > 0.0;
+  const float extinction = fog ? float(3.912 / d.atmosphere.fog_visibility_m) : 0.0f;
+  const float airlight[3] = {float(airlight_[0]), float(airlight_[1]), float(airlight_[2])};
 
   RTCIntersectContext primary_context;
   rtcInitIntersectContext(&primary_context);
@@ -163,7 +229,7 @@ void FrameRenderer::render_tile(int frame, const PinholeCamera& cam, int x0, int
   alignas(64) RTCRay16 shadow;
   alignas(64) int valid[kPacket];
   alignas(64) int shadow_valid[kPacket];
-  float disc_u[kPacket], disc_v[kPacket];
+  float disc_u[kPacket], disc_v[kPacket], sample_u[kPacket], sample_v[kPacket];
   float albedo[3][kPacket] = {}, cos_sun[kPacket], sky_rgb[3][kPacket] = {};
   float ray_dir[3][kPacket], hit_point[3][kPacket], dpdu[3][kPacket], dpdv[3][kPacket];
   int missed[kPacket];  // int, not bool: 32-bit masks keep the lane loops in one vector width
@@ -191,6 +257,8 @@ void FrameRenderer::render_tile(int frame, const PinholeCamera& cam, int x0, int
           const float jy = stratified ? (stratum_y + float(r[1])) * inv_strata : float(r[1]);
           const float u = float(x) + radius * tent_offset(jx);
           const float v = float(y) + radius * tent_offset(jy);
+          sample_u[k] = u;
+          sample_v[k] = v;
           const float dcx = (u - cx) * inv_f, dcy = (v - cy) * inv_f;
           primary.ray.org_x[k] = origin[0];
           primary.ray.org_y[k] = origin[1];
@@ -207,6 +275,15 @@ void FrameRenderer::render_tile(int frame, const PinholeCamera& cam, int x0, int
           primary.hit.geomID[k] = RTC_INVALID_GEOMETRY_ID;
           disc_u[k] = float(r[2]);
           disc_v[k] = float(r[3]);
+        }
+        if (distorted) {
+          // Through the lens: undo the distortion of each sample position.
+          for (int k = 0; k < kPacket; ++k) {
+            const Eigen::Vector3d dir = cam.ray_direction(sample_u[k], sample_v[k]);
+            ray_dir[0][k] = primary.ray.dir_x[k] = float(dir.x());
+            ray_dir[1][k] = primary.ray.dir_y[k] = float(dir.y());
+            ray_dir[2][k] = primary.ray.dir_z[k] = float(dir.z());
+          }
         }
         rtcIntersect16(valid, scene_.handle(), &primary_context, &primary);
 
@@ -330,6 +407,16 @@ void FrameRenderer::render_tile(int frame, const PinholeCamera& cam, int x0, int
         } else {
           for (int k = 0; k < kPacket; ++k) direct[k] = cos_sun[k];
         }
+        float transmittance[kPacket];
+        if (fog) {
+          for (int k = 0; k < kPacket; ++k) {
+            const float length = std::sqrt(ray_dir[0][k] * ray_dir[0][k] + ray_dir[1][k] * ray_dir[1][k] +
+                                           ray_dir[2][k] * ray_dir[2][k]);
+            transmittance[k] = missed[k] ? 0.0f : std::exp(-extinction * t[k] * length);
+          }
+        } else {
+          for (float& value : transmittance) value = 1.0f;
+        }
 #pragma GCC ivdep
         for (int k = 0; k < kPacket; ++k) {
           const float r = albedo[0][k] * (sky_light[0] + direct[k] * sun_light[0]);
@@ -337,9 +424,10 @@ void FrameRenderer::render_tile(int frame, const PinholeCamera& cam, int x0, int
           const float b = albedo[2][k] * (sky_light[2] + direct[k] * sun_light[2]);
           const bool keep = valid[k] != 0;
           const bool sky = missed[k] != 0;
-          sum[0][k] += keep ? (sky ? sky_rgb[0][k] : r) : 0.0f;
-          sum[1][k] += keep ? (sky ? sky_rgb[1][k] : g) : 0.0f;
-          sum[2][k] += keep ? (sky ? sky_rgb[2][k] : b) : 0.0f;
+          const float tr = transmittance[k], scattered = 1.0f - tr;
+          sum[0][k] += keep ? (sky && !fog ? sky_rgb[0][k] : r * tr + airlight[0] * scattered) : 0.0f;
+          sum[1][k] += keep ? (sky && !fog ? sky_rgb[1][k] : g * tr + airlight[1] * scattered) : 0.0f;
+          sum[2][k] += keep ? (sky && !fog ? sky_rgb[2][k] : b * tr + airlight[2] * scattered) : 0.0f;
         }
       }
       const float inv_spp = 1.0f / float(spp);

@@ -1,5 +1,6 @@
 // Renders frames of a sequence: Embree ray packets over image tiles with TBB,
-// a filtered multi-sample pixel estimate, sun shadows and sky light.
+// a filtered multi-sample pixel estimate, sun shadows and sky light, lens
+// distortion, fog (Koschmieder) and sensor noise (Poisson-Gaussian).
 #pragma once
 
 #include <cstdint>
@@ -43,10 +44,12 @@ class FrameRenderer {
  private:
   void render_tile(int frame, const PinholeCamera& camera, int x0, int y0, int x1, int y1,
                    LinearImage& image) const;
+  void add_sensor_noise(int frame, LinearImage& image) const;
 
   const RayScene& scene_;
   SkyLight sky_;
   Rgb gain_;
+  Rgb airlight_;  // fog's airlight, already multiplied by gain_
 };
 
 }  // namespace ldy::render

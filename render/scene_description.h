@@ -72,6 +72,24 @@ struct LightingSpec {
   bool shadows = true;              // trace shadow rays toward the sun's disc
 };
 
+// Fog and haze by Koschmieder's law: a surface at distance d keeps a share
+// exp(-3.912 d / V) of its radiance and the rest turns into airlight (the
+// horizon sky's radiance); V is the meteorological visibility.
+struct AtmosphereSpec {
+  double fog_visibility_m = 0.0;  // 0: clear air
+};
+
+// Photon shot noise (Poisson in electrons) plus Gaussian read noise. A linear
+// value of 1 is a full well at ISO 100; at ISO s the well is effectively
+// 100/s as deep, so the same image holds fewer electrons and more noise.
+struct SensorSpec {
+  bool noise = false;
+  double iso = 100.0;           // 100 .. 3200 on the Phantom 4
+  double full_well_e = 4500.0;  // electrons at saturation, ISO 100 (1.55 um pixels)
+  double read_noise_e = 3.0;    // electrons, RMS
+  double electrons_per_unit() const { return full_well_e * 100.0 / iso; }
+};
+
 enum class WhiteBalance { kAuto, kDaylight };
 
 struct RenderSettings {
@@ -99,6 +117,8 @@ struct SceneDescription {
   GroundSpec ground;
   std::vector<BoxObject> boxes;
   LightingSpec lighting;
+  AtmosphereSpec atmosphere;
+  SensorSpec sensor;
   RenderSettings render;
   OutputSpec output;
 

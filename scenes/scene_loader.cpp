@@ -263,6 +263,12 @@ render::SceneDescription parse(const YAML::Node& root, const std::string& file, 
     d.camera.height = s.integer("height", 720, 16, 8192);
     d.camera.fov_deg = s.number("fov_deg", 94.0, 1.0, 170.0);
     d.camera.fov_axis = *parse_fov_axis(s.option("fov_axis", "diagonal", {"diagonal", "horizontal", "vertical"}));
+    Section k = s.child("distortion");
+    d.camera.distortion.k1 = k.number("k1", 0.0, -1.0, 1.0);
+    d.camera.distortion.k2 = k.number("k2", 0.0, -1.0, 1.0);
+    d.camera.distortion.p1 = k.number("p1", 0.0, -0.1, 0.1);
+    d.camera.distortion.p2 = k.number("p2", 0.0, -0.1, 0.1);
+    k.reject_unused();
     s.reject_unused();
   }
   {
@@ -366,6 +372,21 @@ render::SceneDescription parse(const YAML::Node& root, const std::string& file, 
     l.turbidity = s.number("turbidity", 3.0, 1.7, 10.0);
     l.cloud_cover = s.number("cloud_cover", 0.0, 0.0, 1.0);
     l.shadows = s.boolean("shadows", true);
+    s.reject_unused();
+  }
+  {
+    Section s = top.child("atmosphere");
+    d.atmosphere.fog_visibility_m = s.number("fog_visibility_m", 0.0, 0.0, 1e6);
+    if (d.atmosphere.fog_visibility_m > 0.0 && d.atmosphere.fog_visibility_m < 10.0)
+      s.fail(s.raw("fog_visibility_m"), s.key_path("fog_visibility_m"), "must be 0 (no fog) or at least 10 m");
+    s.reject_unused();
+  }
+  {
+    Section s = top.child("sensor");
+    d.sensor.noise = s.boolean("noise", false);
+    d.sensor.iso = s.number("iso", 100.0, 100.0, 3200.0);
+    d.sensor.full_well_e = s.number("full_well_e", 4500.0, 100.0, 1e6);
+    d.sensor.read_noise_e = s.number("read_noise_e", 3.0, 0.0, 100.0);
     s.reject_unused();
   }
   {

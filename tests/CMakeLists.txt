@@ -19,6 +19,7 @@ ldy_test(test_render
   render/ground_truth_test.cpp
   render/rendering_test.cpp
   render/determinism_test.cpp
+  render/effects_test.cpp
   render/image_measure.cpp)
 ldy_test(test_scenes scenes/scene_loader_test.cpp)
 ldy_test(test_tools tools/render_command_test.cpp tools/dataset_command_test.cpp)

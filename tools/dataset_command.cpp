@@ -179,11 +179,11 @@ json conditions_of(const render::SceneDescription& d, const annotations::FrameRe
           {"sun_azimuth_deg", r.sun_azimuth_deg.value_or(0.0)},
           {"turbidity", d.lighting.turbidity},
           {"cloud_cover", d.lighting.cloud_cover},
-          // Camera effects (wind, shutter, ISO, fog) are not rendered yet: 0 or null.
+          // Wind and shutter are not rendered yet: 0 and null.
           {"wind_mps", 0.0},
           {"shutter_s", nullptr},
-          {"iso", nullptr},
-          {"fog_visibility_m", nullptr},
+          {"iso", d.sensor.noise ? json(d.sensor.iso) : json(nullptr)},
+          {"fog_visibility_m", d.atmosphere.fog_visibility_m > 0.0 ? json(d.atmosphere.fog_visibility_m) : json(nullptr)},
           {"seed", seed}};
 }
 

@@ -127,7 +127,11 @@ INSTANTIATE_TEST_SUITE_P(
         BadInput{"render:\n  tile_size_px: 30\n", "test.yaml:2:", "render.tile_size_px"},
         BadInput{"camera: [1, 2]\n", "test.yaml:1:", "camera"},
         BadInput{"camera:\n  width: [1280\n", "test.yaml:", "YAML syntax error"},
-        BadInput{"seed: -4\n", "test.yaml:1:", "seed"}));
+        BadInput{"seed: -4\n", "test.yaml:1:", "seed"},
+        BadInput{"camera:\n  distortion: {k1: 2}\n", "test.yaml:2:", "camera.distortion.k1"},
+        BadInput{"atmosphere:\n  fog_visibility_m: 5\n", "test.yaml:2:", "atmosphere.fog_visibility_m"},
+        BadInput{"sensor:\n  iso: 50\n", "test.yaml:2:", "sensor.iso"},
+        BadInput{"sensor:\n  gain: 2\n", "test.yaml:2:", "sensor.gain"}));
 
 TEST(SceneLoader, MissingFileIsAnError) {
   EXPECT_THROW(load_scene_file("/nonexistent/scene.yaml"), SceneError);
