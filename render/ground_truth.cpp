@@ -95,16 +95,26 @@ annotations::FrameRecord compute_ground_truth(const RayScene& scene, const Frame
   auto sheet_point = [&](double x, double y) {
     return Eigen::Vector3d(centre + world_from_marker * Eigen::Vector3d(x, y, 0.0) * size);
   };
+  // A rolling shutter reads row v at mid + readout (v / (H - 1) - 0.5): a
+  // point is where the camera saw it when its row was read (fixed point).
+  const double readout = d.exposure.rolling_shutter_s;
+  const double mid = d.trajectory.time_s(frame);
+  auto project = [&](const Eigen::Vector3d& p) -> std::optional<Eigen::Vector2d> {
+    auto px = cam.project(p);
+    for (int i = 0; px && readout > 0.0 && i < 6; ++i)
+      px = renderer.camera_at(mid + readout * (px->y() / (d.camera.height - 1) - 0.5)).project(p);
+    return px;
+  };
 
-  const auto c = cam.project(centre);
+  const auto c = project(centre);
   if (c) {
     r.center_px = std::array<double, 2>{c->x(), c->y()};
     // Direction: the image of an infinitesimal step along the wedge bisector.
     const double a = MarkerGeometry::kDirectionDeg * M_PI / 180.0;
     constexpr double kStep = 1e-4;
-    if (const auto tip = cam.project(sheet_point(kStep * std::cos(a), kStep * std::sin(a))))
+    if (const auto tip = project(sheet_point(kStep * std::cos(a), kStep * std::sin(a))))
       r.direction_deg = image_angle_deg(tip->x() - c->x(), tip->y() - c->y());
-    const auto left = cam.project(sheet_point(-0.5, 0.0)), right = cam.project(sheet_point(0.5, 0.0));
+    const auto left = project(sheet_point(-0.5, 0.0)), right = project(sheet_point(0.5, 0.0));
     if (left && right) r.marker_width_px = (*right - *left).norm();
   }
 
@@ -118,7 +128,7 @@ annotations::FrameRecord compute_ground_truth(const RayScene& scene, const Frame
     for (int i = 0; i < kEdgeSamples; ++i) {
       const double s = double(i) / kEdgeSamples - 0.5;
       const double corners[4][2] = {{s, -0.5}, {0.5, s}, {-s, 0.5}, {-0.5, -s}};
-      const auto p = cam.project(sheet_point(corners[edge][0], corners[edge][1]));
+      const auto p = project(sheet_point(corners[edge][0], corners[edge][1]));
       if (!p) {
         all_in_front = false;
         continue;

@@ -20,6 +20,8 @@ enum class RandomStream : uint32_t {
   kSequenceSeed = 6,
   kDatasetSplit = 7,
   kSensorNoise = 8,
+  kWind = 9,
+  kShutterTime = 10,
 };
 
 // Four raw 32-bit words for the counter (a, b, c) under (seed, stream).

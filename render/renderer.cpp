@@ -41,18 +41,16 @@ Rgb daylight_reference() {
 }  // namespace
 
 FrameRenderer::FrameRenderer(const RayScene& scene)
-    : scene_(scene), sky_(scene.description().sky_light()) {
+    : scene_(scene), sky_(scene.description().sky_light()),
+      wind_(scene.description().wind, scene.description().seed, scene.description().trajectory.duration_s(),
+            0.5 * (scene.description().trajectory.start_altitude_m + scene.description().trajectory.end_altitude_m)) {
   const RenderSettings& r = scene.description().render;
   const Rgb horizontal = sky_.sun_normal_lux * std::max(sky_.sun_direction_world.z(), 0.0) +
                          sky_.sky_horizontal_lux;
-  const double lux = std::max(luminance(horizontal), 1e-3);
-  // A white Lambertian surface under the full horizontal illuminance maps to
-  // exposure_key: radiance E/pi times gain = key.
-  const double scale = r.exposure_key * std::exp2(r.exposure_ev) * M_PI / lux;
-  Rgb balance = Rgb::Ones();
+  horizontal_lux_ = std::max(luminance(horizontal), 1e-3);
+  balance_ = Rgb::Ones();
   const Rgb reference = r.white_balance == WhiteBalance::kAuto ? horizontal : daylight_reference();
-  if (luminance(reference) > 0.0) balance = luminance(reference) / reference.max(1e-9);
-  gain_ = scale * balance;
+  if (luminance(reference) > 0.0) balance_ = luminance(reference) / reference.max(1e-9);
   // Airlight: the horizon sky's mean radiance (one degree up, eight azimuths).
   airlight_ = Rgb::Zero();
   for (int i = 0; i < 8; ++i) {
@@ -60,11 +58,64 @@ FrameRenderer::FrameRenderer(const RayScene& scene)
     airlight_ += sky_.sky_radiance(Eigen::Vector3d(std::cos(az) * std::cos(el), std::sin(az) * std::cos(el),
                                                    std::sin(el)));
   }
-  airlight_ *= gain_ / 8.0;
+  airlight_ /= 8.0;
+}
+
+FrameExposure FrameRenderer::exposure(int frame) const {
+  const SceneDescription& d = scene_.description();
+  const ExposureSpec& e = d.exposure;
+  FrameExposure out;
+  double scale = 0.0;
+  if (e.mode == ExposureMode::kKey) {
+    // A white Lambertian surface under the full horizontal illuminance maps to
+    // exposure_key: radiance E/pi times the gain is the key.
+    scale = d.render.exposure_key * M_PI / horizontal_lux_;
+    out.shutter_s = e.shutter_s;
+    out.iso = d.sensor.iso;
+  } else {
+    const double n2 = e.aperture_f * e.aperture_f;
+    if (e.mode == ExposureMode::kManual) {
+      out.shutter_s = e.shutter_s;
+      out.iso = e.iso;
+    } else {
+      // Reflected-light metering (K = 12.5) of a grey-world scene, 18 % of the
+      // horizontal illuminance, settling from an initial error with a lag.
+      const double metered = 0.18 * horizontal_lux_ / M_PI;
+      const double target = std::log2(12.5 * n2 / metered);
+      const double now = target + e.ae_initial_error_ev * std::exp(-d.trajectory.time_s(frame) / e.ae_time_constant_s);
+      const double product = std::exp2(now);  // shutter seconds x ISO
+      // Program: ISO 100 and the shutter it needs; past the longest shutter
+      // raise the ISO (to 3200); the shutter stays within 1/8000 .. 8 s.
+      out.iso = 100.0;
+      out.shutter_s = product / out.iso;
+      if (out.shutter_s > e.max_shutter_s) {
+        out.shutter_s = e.max_shutter_s;
+        out.iso = std::min(3200.0, product / out.shutter_s);
+        out.shutter_s = std::min(8.0, product / out.iso);
+      }
+      out.shutter_s = std::max(out.shutter_s, 1.0 / 8000.0);
+    }
+    // H = (pi/4) q L t / N^2 lux s (q = 0.65); saturation at H = 78 / S.
+    scale = (M_PI / 4.0) * 0.65 * out.shutter_s * out.iso / (78.0 * n2);
+  }
+  out.gain = scale * std::exp2(d.render.exposure_ev) * balance_;
+  return out;
+}
+
+PinholeCamera FrameRenderer::camera_at(double time_s) const {
+  const SceneDescription& d = scene_.description();
+  CameraPose pose = d.camera_pose_at(time_s);
+  if (wind_.active()) {
+    const CameraJitter j = wind_.at(time_s);
+    pose.position_world += Eigen::Vector3d(j.dx_m, j.dy_m, 0.0);
+    pose.world_from_cam = nadir_world_from_cam(d.trajectory.yaw_deg + j.yaw_deg, d.trajectory.gimbal_pitch_deg + j.pitch_deg,
+                                               d.trajectory.gimbal_roll_deg + j.roll_deg);
+  }
+  return PinholeCamera(d.camera, pose);
 }
 
 PinholeCamera FrameRenderer::camera(int frame) const {
-  return PinholeCamera(scene_.description().camera, scene_.description().camera_pose(frame));
+  return camera_at(scene_.description().trajectory.time_s(frame));
 }
 
 LinearImage FrameRenderer::render(int frame) const {
@@ -80,17 +131,42 @@ void FrameRenderer::render(int frame, LinearImage& image) const {
   // Every pixel is written below: a buffer of the right size is reused as it is.
   image.rgb.resize(size_t(image.width) * image.height * 3);
   const PinholeCamera cam = camera(frame);
+  const FrameExposure exposure_now = exposure(frame);
+  // Motion during the exposure: camera poses at knots across the shutter (and
+  // the rolling readout), interpolated per sample.
+  MotionTable motion;
+  const double readout = d.exposure.rolling_shutter_s;
+  if (exposure_now.shutter_s > 0.0 || readout > 0.0) {
+    const double mid = d.trajectory.time_s(frame);
+    const double half = 0.5 * (exposure_now.shutter_s + readout);
+    motion.t0 = mid - half;
+    motion.span = 2.0 * half;
+    motion.shutter = exposure_now.shutter_s;
+    motion.readout = readout;
+    motion.mid = mid;
+    for (int i = 0; i < MotionTable::kKnots; ++i) {
+      const PinholeCamera c = camera_at(motion.t0 + motion.span * i / (MotionTable::kKnots - 1));
+      const Eigen::Vector3d& o = c.pose().position_world;
+      const Eigen::Matrix3d& rot = c.pose().world_from_cam;
+      auto& k = motion.knots[i];
+      for (int r = 0; r < 3; ++r) {
+        k[r] = float(o[r]);
+        for (int col = 0; col < 3; ++col) k[3 + 3 * col + r] = float(rot(r, col));
+      }
+    }
+    motion.active = true;
+  }
   const int tile = std::max(4, d.render.tile_size_px / 4 * 4);
   const int tiles_x = (image.width + tile - 1) / tile, tiles_y = (image.height + tile - 1) / tile;
   tbb::parallel_for(tbb::blocked_range2d<int>(0, tiles_y, 1, 0, tiles_x, 1),
                     [&](const tbb::blocked_range2d<int>& range) {
                       for (int ty = range.rows().begin(); ty != range.rows().end(); ++ty)
                         for (int tx = range.cols().begin(); tx != range.cols().end(); ++tx)
-                          render_tile(frame, cam, tx * tile, ty * tile,
+                          render_tile(frame, cam, exposure_now, motion, tx * tile, ty * tile,
                                       std::min(image.width, (tx + 1) * tile),
                                       std::min(image.height, (ty + 1) * tile), image);
                     });
-  if (d.sensor.noise) add_sensor_noise(frame, image);
+  if (d.sensor.noise) add_sensor_noise(frame, exposure_now.iso, image);
 }
 
 namespace {
@@ -127,9 +203,9 @@ double poisson(double mean, uint64_t seed, uint32_t frame, uint32_t pixel, uint3
 
 }  // namespace
 
-void FrameRenderer::add_sensor_noise(int frame, LinearImage& image) const {
+void FrameRenderer::add_sensor_noise(int frame, double iso, LinearImage& image) const {
   const SensorSpec& sensor = scene_.description().sensor;
-  const double per_unit = sensor.electrons_per_unit();
+  const double per_unit = sensor.full_well_e * 100.0 / iso;
   const uint64_t seed = scene_.description().seed;
   tbb::parallel_for(0, image.height, [&](int y) {
     for (int x = 0; x < image.width; ++x) {
@@ -164,8 +240,10 @@ inline float dot3(const float* a, const float* b) { return a[0] * b[0] + a[1] * 
 
 }  // namespace
 
-void FrameRenderer::render_tile(int frame, const PinholeCamera& cam, int x0, int y0, int x1, int y1,
+void FrameRenderer::render_tile(int frame, const PinholeCamera& cam, const FrameExposure& exposure,
+                                const MotionTable& motion, int x0, int y0, int x1, int y1,
                                 LinearImage& image) const {
+  const Rgb& gain_ = exposure.gain;
   static const CircleTable circle;
   const SceneDescription& d = scene_.description();
   const int spp = std::max(1, d.render.samples_per_pixel);
@@ -175,7 +253,7 @@ void FrameRenderer::render_tile(int frame, const PinholeCamera& cam, int x0, int
   const float radius = float(d.render.filter_radius_px);
   // A sample's texture footprint is the pixel's over sqrt(spp).
   const float sample_spacing = float(1.0 / std::sqrt(double(spp)));
-  const int width = image.width;
+  const int width = image.width, height = image.height;
 
   // Per-frame constants in float: the per-sample work runs in float lanes.
   const Eigen::Vector3d origin_d = cam.pose().position_world;
@@ -216,7 +294,8 @@ void FrameRenderer::render_tile(int frame, const PinholeCamera& cam, int x0, int
   // Koschmieder: extinction 3.912 / V per metre of the ray's length.
   const bool fog = d.atmosphere.fog_visibility_m > 0.0;
   const float extinction = fog ? float(3.912 / d.atmosphere.fog_visibility_m) : 0.0f;
-  const float airlight[3] = {float(airlight_[0]), float(airlight_[1]), float(airlight_[2])};
+  const float airlight[3] = {float(airlight_[0] * gain_[0]), float(airlight_[1] * gain_[1]),
+                             float(airlight_[2] * gain_[2])};
 
   RTCIntersectContext primary_context;
   rtcInitIntersectContext(&primary_context);
@@ -231,7 +310,7 @@ void FrameRenderer::render_tile(int frame, const PinholeCamera& cam, int x0, int
   alignas(64) int shadow_valid[kPacket];
   float disc_u[kPacket], disc_v[kPacket], sample_u[kPacket], sample_v[kPacket];
   float albedo[3][kPacket] = {}, cos_sun[kPacket], sky_rgb[3][kPacket] = {};
-  float ray_dir[3][kPacket], hit_point[3][kPacket], dpdu[3][kPacket], dpdv[3][kPacket];
+  float ray_dir[3][kPacket], ray_org[3][kPacket], hit_point[3][kPacket], dpdu[3][kPacket], dpdv[3][kPacket];
   int missed[kPacket];  // int, not bool: 32-bit masks keep the lane loops in one vector width
   GroundLookup lookup;
   int lookup_lane[kPacket];
@@ -260,9 +339,9 @@ void FrameRenderer::render_tile(int frame, const PinholeCamera& cam, int x0, int
           sample_u[k] = u;
           sample_v[k] = v;
           const float dcx = (u - cx) * inv_f, dcy = (v - cy) * inv_f;
-          primary.ray.org_x[k] = origin[0];
-          primary.ray.org_y[k] = origin[1];
-          primary.ray.org_z[k] = origin[2];
+          ray_org[0][k] = primary.ray.org_x[k] = origin[0];
+          ray_org[1][k] = primary.ray.org_y[k] = origin[1];
+          ray_org[2][k] = primary.ray.org_z[k] = origin[2];
           ray_dir[0][k] = primary.ray.dir_x[k] = axis[0][0] * dcx + axis[1][0] * dcy + axis[2][0];
           ray_dir[1][k] = primary.ray.dir_y[k] = axis[0][1] * dcx + axis[1][1] * dcy + axis[2][1];
           ray_dir[2][k] = primary.ray.dir_z[k] = axis[0][2] * dcx + axis[1][2] * dcy + axis[2][2];
@@ -276,7 +355,36 @@ void FrameRenderer::render_tile(int frame, const PinholeCamera& cam, int x0, int
           disc_u[k] = float(r[2]);
           disc_v[k] = float(r[3]);
         }
-        if (distorted) {
+        if (motion.active) {
+          // Each sample at its own time in the exposure (and, with a rolling
+          // shutter, its row's readout time): its own camera pose.
+          for (int k = 0; k < kPacket; ++k) {
+            const int x = px + (k & 3), y = py + (k >> 2);
+            const uint32_t pixel = uint32_t(y) * uint32_t(width) + uint32_t(x);
+            const double tau = philox_uniform4(d.seed, RandomStream::kShutterTime, uint32_t(frame), pixel, uint32_t(s))[0];
+            const double row = height > 1 ? double(sample_v[k]) / (height - 1) - 0.5 : 0.0;
+            const double time = motion.mid + motion.shutter * (tau - 0.5) + motion.readout * row;
+            const double a = std::clamp((time - motion.t0) / std::max(motion.span, 1e-12), 0.0, 1.0) *
+                             (MotionTable::kKnots - 1);
+            const int j = std::min(int(a), MotionTable::kKnots - 2);
+            const float f = float(a - j);
+            float pose[12];
+            for (int i = 0; i < 12; ++i) pose[i] = motion.knots[j][i] + f * (motion.knots[j + 1][i] - motion.knots[j][i]);
+            Eigen::Vector2d n((sample_u[k] - cx) * inv_f, (sample_v[k] - cy) * inv_f);
+            if (distorted) n = d.camera.distortion.undistort(n);
+            const float nx = float(n.x()), ny = float(n.y());
+            for (int c = 0; c < 3; ++c) {
+              ray_org[c][k] = pose[c];
+              ray_dir[c][k] = pose[3 + c] * nx + pose[6 + c] * ny + pose[9 + c];
+            }
+            primary.ray.org_x[k] = ray_org[0][k];
+            primary.ray.org_y[k] = ray_org[1][k];
+            primary.ray.org_z[k] = ray_org[2][k];
+            primary.ray.dir_x[k] = ray_dir[0][k];
+            primary.ray.dir_y[k] = ray_dir[1][k];
+            primary.ray.dir_z[k] = ray_dir[2][k];
+          }
+        } else if (distorted) {
           // Through the lens: undo the distortion of each sample position.
           for (int k = 0; k < kPacket; ++k) {
             const Eigen::Vector3d dir = cam.ray_direction(sample_u[k], sample_v[k]);
@@ -314,9 +422,9 @@ void FrameRenderer::render_tile(int frame, const PinholeCamera& cam, int x0, int
           const float ku = (n[0][k] * ddu[0] + n[1][k] * ddu[1] + n[2][k] * ddu[2]) * inv_n_dot_d[k];
           const float kv = (n[0][k] * ddv[0] + n[1][k] * ddv[1] + n[2][k] * ddv[2]) * inv_n_dot_d[k];
           const float ts = t[k] * sample_spacing;
-          hit_point[0][k] = origin[0] + t[k] * dx;
-          hit_point[1][k] = origin[1] + t[k] * dy;
-          hit_point[2][k] = origin[2] + t[k] * dz;
+          hit_point[0][k] = ray_org[0][k] + t[k] * dx;
+          hit_point[1][k] = ray_org[1][k] + t[k] * dy;
+          hit_point[2][k] = ray_org[2][k] + t[k] * dz;
           // Ray differentials on the hit's tangent plane, per sample spacing.
           dpdu[0][k] = ts * (ddu[0] - ku * dx);
           dpdu[1][k] = ts * (ddu[1] - ku * dy);

@@ -9,6 +9,7 @@
 #include "render/camera.h"
 #include "render/ray_scene.h"
 #include "render/sun_sky.h"
+#include "render/wind.h"
 
 namespace ldy::render {
 
@@ -25,6 +26,22 @@ struct LinearImage {
   }
 };
 
+// The camera's exposure for one frame.
+struct FrameExposure {
+  double shutter_s = 0.0;  // 0: an instant (no motion blur)
+  double iso = 100.0;
+  Rgb gain = Rgb::Ones();  // radiance (cd/m^2) to linear pixel value, per channel
+};
+
+// Camera poses across one exposure, interpolated per sample (motion blur,
+// rolling shutter). Each knot: origin (3), then camera x, y, z axes (3 each).
+struct MotionTable {
+  static constexpr int kKnots = 17;
+  bool active = false;
+  double t0 = 0.0, span = 0.0, mid = 0.0, shutter = 0.0, readout = 0.0;
+  float knots[kKnots][12] = {};
+};
+
 class FrameRenderer {
  public:
   explicit FrameRenderer(const RayScene& scene);
@@ -36,20 +53,26 @@ class FrameRenderer {
   // allocation or page faults per frame in a sequence).
   void render(int frame, LinearImage& image) const;
 
+  // The camera at the middle of a frame's exposure (the ground truth's instant),
+  // and at any time, wind jitter included.
   PinholeCamera camera(int frame) const;
+  PinholeCamera camera_at(double time_s) const;
   const SkyLight& sky() const { return sky_; }
-  // Per-channel factor from radiance (cd/m^2) to the linear image value.
-  const Rgb& exposure_gain() const { return gain_; }
+  // Shutter, ISO and the per-channel factor from radiance to linear value.
+  FrameExposure exposure(int frame) const;
+  const WindModel& wind() const { return wind_; }
 
  private:
-  void render_tile(int frame, const PinholeCamera& camera, int x0, int y0, int x1, int y1,
-                   LinearImage& image) const;
-  void add_sensor_noise(int frame, LinearImage& image) const;
+  void render_tile(int frame, const PinholeCamera& camera, const FrameExposure& exposure,
+                   const MotionTable& motion, int x0, int y0, int x1, int y1, LinearImage& image) const;
+  void add_sensor_noise(int frame, double iso, LinearImage& image) const;
 
   const RayScene& scene_;
   SkyLight sky_;
-  Rgb gain_;
-  Rgb airlight_;  // fog's airlight, already multiplied by gain_
+  WindModel wind_;
+  double horizontal_lux_ = 1.0;  // sun and sky on a horizontal plane
+  Rgb balance_ = Rgb::Ones();    // white balance
+  Rgb airlight_;                 // fog's airlight radiance (cd/m^2)
 };
 
 }  // namespace ldy::render

@@ -12,18 +12,19 @@ int Trajectory::frame_count() const {
   return int(std::floor(drop / descent_speed_mps * fps + 1e-9)) + 1;
 }
 
-double Trajectory::altitude_m(int frame) const {
-  return std::max(end_altitude_m, start_altitude_m - descent_speed_mps * time_s(frame));
+double Trajectory::altitude_at(double time) const {
+  return std::max(end_altitude_m, start_altitude_m - descent_speed_mps * time);
 }
 
-CameraPose SceneDescription::camera_pose(int frame) const {
+CameraPose SceneDescription::camera_pose_at(double time) const {
   const Trajectory& t = trajectory;
-  const double altitude = t.altitude_m(frame);
+  const double altitude = t.altitude_at(time);
   const double span = t.start_altitude_m - t.end_altitude_m;
   const double progress = span > 0.0 ? (t.start_altitude_m - altitude) / span : 0.0;
   const Eigen::Vector2d offset = t.offset_start_m + (t.offset_end_m - t.offset_start_m) * progress;
   CameraPose pose;
-  pose.position_world = Eigen::Vector3d(marker.x_m + offset.x(), marker.y_m + offset.y(), altitude);
+  const Eigen::Vector2d drift = t.velocity_mps * time;
+  pose.position_world = Eigen::Vector3d(marker.x_m + offset.x() + drift.x(), marker.y_m + offset.y() + drift.y(), altitude);
   pose.world_from_cam = nadir_world_from_cam(t.yaw_deg, t.gimbal_pitch_deg, t.gimbal_roll_deg);
   return pose;
 }

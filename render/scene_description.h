@@ -23,13 +23,42 @@ struct Trajectory {
   // at the end of the descent, interpolated linearly in altitude.
   Eigen::Vector2d offset_start_m = Eigen::Vector2d::Zero();
   Eigen::Vector2d offset_end_m = Eigen::Vector2d::Zero();
+  Eigen::Vector2d velocity_mps = Eigen::Vector2d::Zero();  // steady sideways flight (x, y)
   double yaw_deg = 0.0;             // drone heading, CCW from above; 0: image up is +y
   double gimbal_pitch_deg = 0.0;    // residual tilt toward the image top
   double gimbal_roll_deg = 0.0;     // residual tilt toward the image right
 
   int frame_count() const;
   double time_s(int frame) const { return frame / fps; }
-  double altitude_m(int frame) const;
+  double duration_s() const { return (frame_count() - 1) / fps; }
+  double altitude_m(int frame) const { return altitude_at(time_s(frame)); }
+  double altitude_at(double time_s) const;
+};
+
+// Turbulence after the Dryden model (MIL-F-8785C, low altitude) driven by the
+// mean wind, and the drone's and gimbal's response to it (render/wind.h).
+struct WindSpec {
+  double mean_mps = 0.0;         // mean wind speed, 0..10
+  double direction_deg = 0.0;    // direction the wind blows toward, CCW from +x
+  double gust_mps = -1.0;        // turbulence RMS; negative: 0.15 x mean + 0.1 when windy
+  double gimbal_stabilization = 0.95;  // share of the drone's attitude the gimbal removes
+};
+
+enum class ExposureMode { kKey, kAuto, kManual };
+
+// How radiance becomes a linear pixel value. kKey: a white sunlit surface maps
+// to render.exposure_key (no shutter, no ISO; shutter_s still blurs if set).
+// kAuto/kManual: a real camera at f/aperture; H = (pi/4) q L t / N^2 and a
+// linear value of 1 is the ISO 12232 saturation exposure 78 / S lux s.
+struct ExposureSpec {
+  ExposureMode mode = ExposureMode::kKey;
+  double aperture_f = 2.8;          // fixed on the Phantom 4
+  double shutter_s = 0.0;           // manual (and key) shutter; 0: an instant
+  double iso = 100.0;               // manual ISO
+  double rolling_shutter_s = 0.0;   // time to read all rows; 0: global shutter
+  double max_shutter_s = 1.0 / 30;  // auto: the longest shutter before raising ISO (video: 1/fps)
+  double ae_time_constant_s = 0.3;  // auto: metering lag
+  double ae_initial_error_ev = 0.7; // auto: how far off the metering starts
 };
 
 struct MarkerPlacement {
@@ -117,13 +146,17 @@ struct SceneDescription {
   GroundSpec ground;
   std::vector<BoxObject> boxes;
   LightingSpec lighting;
+  WindSpec wind;
+  ExposureSpec exposure;
   AtmosphereSpec atmosphere;
   SensorSpec sensor;
   RenderSettings render;
   OutputSpec output;
 
-  // Pose of the camera at a frame, from the trajectory and the marker position.
-  CameraPose camera_pose(int frame) const;
+  // Pose of the camera at a time (seconds since frame 0), from the trajectory
+  // and the marker position; without wind (FrameRenderer adds it).
+  CameraPose camera_pose_at(double time_s) const;
+  CameraPose camera_pose(int frame) const { return camera_pose_at(trajectory.time_s(frame)); }
   SkyLight sky_light() const;
 };
 

@@ -283,6 +283,7 @@ render::SceneDescription parse(const YAML::Node& root, const std::string& file, 
     t.fps = s.number("fps", 30.0, 0.1, 1000.0);
     t.offset_start_m = s.vector<2>("offset_start_m", Eigen::Vector2d::Zero(), -500.0, 500.0);
     t.offset_end_m = s.vector<2>("offset_end_m", Eigen::Vector2d::Zero(), -500.0, 500.0);
+    t.velocity_mps = s.vector<2>("velocity_mps", Eigen::Vector2d::Zero(), -30.0, 30.0);
     t.yaw_deg = s.number("yaw_deg", 0.0, -3600.0, 3600.0);
     t.gimbal_pitch_deg = s.number("gimbal_pitch_deg", 0.0, -30.0, 30.0);
     t.gimbal_roll_deg = s.number("gimbal_roll_deg", 0.0, -30.0, 30.0);
@@ -372,6 +373,29 @@ render::SceneDescription parse(const YAML::Node& root, const std::string& file, 
     l.turbidity = s.number("turbidity", 3.0, 1.7, 10.0);
     l.cloud_cover = s.number("cloud_cover", 0.0, 0.0, 1.0);
     l.shadows = s.boolean("shadows", true);
+    s.reject_unused();
+  }
+  {
+    Section s = top.child("wind");
+    d.wind.mean_mps = s.number("mean_mps", 0.0, 0.0, 10.0);
+    d.wind.direction_deg = s.number("direction_deg", 0.0, -3600.0, 3600.0);
+    d.wind.gust_mps = s.number("gust_mps", -1.0, -1.0, 10.0);
+    d.wind.gimbal_stabilization = s.number("gimbal_stabilization", 0.95, 0.0, 1.0);
+    s.reject_unused();
+  }
+  {
+    Section s = top.child("exposure");
+    const std::string mode = s.option("mode", "key", {"key", "auto", "manual"});
+    d.exposure.mode = mode == "key" ? ExposureMode::kKey : mode == "auto" ? ExposureMode::kAuto : ExposureMode::kManual;
+    d.exposure.aperture_f = s.number("aperture_f", 2.8, 1.0, 22.0);
+    d.exposure.shutter_s = s.number("shutter_s", 0.0, 0.0, 8.0);
+    if (d.exposure.mode == ExposureMode::kManual && d.exposure.shutter_s < 1.0 / 8000.0)
+      s.fail(s.raw("shutter_s"), s.key_path("shutter_s"), "manual exposure needs a shutter of 1/8000 s to 8 s");
+    d.exposure.iso = s.number("iso", 100.0, 100.0, 3200.0);
+    d.exposure.rolling_shutter_s = s.number("rolling_shutter_s", 0.0, 0.0, 0.1);
+    d.exposure.max_shutter_s = s.number("max_shutter_s", 1.0 / 30.0, 1.0 / 8000.0, 8.0);
+    d.exposure.ae_time_constant_s = s.number("ae_time_constant_s", 0.3, 0.001, 10.0);
+    d.exposure.ae_initial_error_ev = s.number("ae_initial_error_ev", 0.7, -5.0, 5.0);
     s.reject_unused();
   }
   {

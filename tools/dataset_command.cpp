@@ -162,7 +162,8 @@ std::string time_of_day_label(double hours) {
 // The paper's "far" set flies 50 m to 10 m, "close" 10 m to 1 m.
 std::string distance_label(double altitude_m) { return altitude_m > 10.0 ? "far" : "close"; }
 
-json conditions_of(const render::SceneDescription& d, const annotations::FrameRecord& r, uint64_t seed) {
+json conditions_of(const render::SceneDescription& d, const render::FrameExposure& e,
+                   const annotations::FrameRecord& r, uint64_t seed) {
   char clock[16];
   const double h = d.lighting.time.hours;
   std::snprintf(clock, sizeof clock, "%02d:%02d", int(h), int(std::lround((h - int(h)) * 60)) % 60);
@@ -179,10 +180,11 @@ json conditions_of(const render::SceneDescription& d, const annotations::FrameRe
           {"sun_azimuth_deg", r.sun_azimuth_deg.value_or(0.0)},
           {"turbidity", d.lighting.turbidity},
           {"cloud_cover", d.lighting.cloud_cover},
-          // Wind and shutter are not rendered yet: 0 and null.
-          {"wind_mps", 0.0},
-          {"shutter_s", nullptr},
-          {"iso", d.sensor.noise ? json(d.sensor.iso) : json(nullptr)},
+          {"wind_mps", d.wind.mean_mps},
+          {"wind_direction_deg", d.wind.direction_deg},
+          {"shutter_s", e.shutter_s},
+          {"iso", e.iso},
+          {"sensor_noise", d.sensor.noise},
           {"fog_visibility_m", d.atmosphere.fog_visibility_m > 0.0 ? json(d.atmosphere.fog_visibility_m) : json(nullptr)},
           {"seed", seed}};
 }
@@ -228,7 +230,7 @@ void render_sequence(const SequencePlan& s, const RunIdentity& run, const fs::pa
     annotations::FrameRecord r = render::compute_ground_truth(ray_scene, renderer, frame, name);
     r.image = "JPEGImages/" + name;
     r.sequence = s.id;
-    r.conditions = conditions_of(d, r, s.seed);
+    r.conditions = conditions_of(d, renderer.exposure(frame), r, s.seed);
     annotations::FrameRecord for_voc = r;
     for_voc.image = name;
     const annotations::VocAnnotation voc = annotations::voc_from_record(for_voc, "JPEGImages");

@@ -50,6 +50,22 @@ TEST(Determinism, SameSceneAndSeedGiveBitIdenticalImagesAtAnyThreadCount) {
   EXPECT_TRUE(one.rgb == four.rgb);
 }
 
+TEST(Determinism, CameraEffectsStayBitIdenticalAtAnyThreadCount) {
+  SceneDescription scene = busy_scene();
+  scene.trajectory.start_altitude_m = 16.0;
+  scene.trajectory.end_altitude_m = 14.0;
+  scene.wind.mean_mps = 7.2;
+  scene.exposure.mode = ExposureMode::kAuto;
+  scene.exposure.rolling_shutter_s = 0.02;
+  scene.camera.distortion.k1 = -0.1;
+  scene.atmosphere.fog_visibility_m = 300.0;
+  scene.sensor.noise = true;
+  const LinearImage one = render_with_threads(scene, 1);
+  const LinearImage two = render_with_threads(scene, 2);
+  EXPECT_TRUE(one.rgb == two.rgb);
+  EXPECT_FALSE(one.rgb == render_with_threads(busy_scene(), 2).rgb);
+}
+
 TEST(Determinism, TheSeedChangesTheSamples) {
   SceneDescription scene = busy_scene();
   const LinearImage a = render_with_threads(scene, 2);

@@ -187,5 +187,180 @@ TEST(SensorNoise, IsDeterministicPerFrameAndDiffersBetweenFrames) {
   EXPECT_FALSE(a.rgb == clean.render(1).rgb);
 }
 
+
+// A camera flying sideways: the left edge of the sheet (dark grey corner
+// against a white ground) is smeared over the image motion during the shutter.
+SceneDescription sideways(double shutter_s, double readout_s) {
+  SceneDescription scene = still_scene(10.0);
+  scene.trajectory.descent_speed_mps = 0.01;
+  scene.trajectory.velocity_mps = Eigen::Vector2d(5.0, 0.0);
+  scene.ground.texture.uniform_albedo = Eigen::Vector3d(1.0, 1.0, 1.0);
+  scene.exposure.shutter_s = shutter_s;
+  scene.exposure.rolling_shutter_s = readout_s;
+  scene.render.samples_per_pixel = 64;
+  return scene;
+}
+
+// Spread (variance) of the edge's derivative along rows near the sheet's
+// top-left corner, where the sheet's left edge is a clean white-to-grey step.
+double edge_variance(const LinearImage& image, const annotations::FrameRecord& truth, double& position) {
+  const double w = *truth.marker_width_px;
+  const double cx = (*truth.center_px)[0], cy = (*truth.center_px)[1];
+  const int x0 = int(cx - 0.5 * w) - 14, x1 = int(cx - 0.5 * w) + 10;
+  double total = 0.0, first = 0.0, second = 0.0;
+  for (double fy = 0.40; fy <= 0.47; fy += 0.01) {
+    const int y = int(std::lround(cy - fy * w));
+    for (int x = x0; x < x1; ++x) {
+      const double drop = image.luma(x, y) - image.luma(x + 1, y);
+      const double at = x + 0.5;
+      total += drop;
+      first += drop * at;
+      second += drop * at * at;
+    }
+  }
+  position = first / total;
+  return second / total - position * position;
+}
+
+TEST(MotionBlur, BlurLengthMatchesTheImageMotionDuringTheShutter) {
+  const double shutter = 1.0 / 50.0;
+  double sharp_at = 0.0, blur_at = 0.0;
+  const SceneDescription sharp = sideways(0.0, 0.0), blurred = sideways(shutter, 0.0);
+  const RayScene sharp_scene(sharp), blur_scene(blurred);
+  const FrameRenderer sharp_renderer(sharp_scene), blur_renderer(blur_scene);
+  const auto truth = compute_ground_truth(sharp_scene, sharp_renderer, 0, "f.png");
+  const double v_sharp = edge_variance(sharp_renderer.render(0), truth, sharp_at);
+  const double v_blur = edge_variance(blur_renderer.render(0), truth, blur_at);
+  // A box of length L adds L^2 / 12 to the variance.
+  const double measured = std::sqrt(12.0 * (v_blur - v_sharp));
+  const double expected = sharp.camera.focal_px() * 5.0 * shutter / 10.0;  // f v t / h
+  EXPECT_NEAR(measured / expected, 1.0, 0.10) << "measured " << measured << " px, expected " << expected;
+  // Mid-exposure convention: the smear is centred on the instant of the ground truth.
+  EXPECT_NEAR(blur_at, sharp_at, 0.2);
+  // The ground truth is the same with and without blur.
+  const auto blur_truth = compute_ground_truth(blur_scene, blur_renderer, 0, "f.png");
+  EXPECT_NEAR((*blur_truth.center_px)[0], (*truth.center_px)[0], 1e-9);
+}
+
+TEST(RollingShutter, ShearsAMovingEdgeAndTheGroundTruthFollows) {
+  const double readout = 0.05;
+  const SceneDescription scene = sideways(0.0, readout);
+  const RayScene ray_scene(scene);
+  const FrameRenderer renderer(ray_scene);
+  const LinearImage image = renderer.render(0);
+  const auto truth = compute_ground_truth(ray_scene, renderer, 0, "f.png");
+  // Find the left edge (50 % crossing) on a row near the top and one near the
+  // bottom of the sheet's left side; later rows see the content further left.
+  const double w = *truth.marker_width_px, cx = (*truth.center_px)[0], cy = (*truth.center_px)[1];
+  auto edge_x = [&](int y) {
+    const double hi = image.luma(int(cx - 0.5 * w) - 12, y), lo = image.luma(int(cx - 0.5 * w) + 8, y);
+    for (int x = int(cx - 0.5 * w) - 12; x < int(cx - 0.5 * w) + 8; ++x) {
+      const double a = image.luma(x, y), b = image.luma(x + 1, y);
+      if ((a - 0.5 * (hi + lo)) * (b - 0.5 * (hi + lo)) <= 0 && a != b) return x + (a - 0.5 * (hi + lo)) / (a - b);
+    }
+    return -1.0;
+  };
+  const int top = int(std::lround(cy - 0.45 * w)), bottom = int(std::lround(cy + 0.45 * w));
+  const double shear = edge_x(bottom) - edge_x(top);
+  const double expected = -scene.camera.focal_px() * 5.0 / 10.0 * readout * (bottom - top) / (scene.camera.height - 1);
+  EXPECT_NEAR(shear, expected, 0.15 * std::abs(expected) + 0.1) << "shear " << shear << " expected " << expected;
+  // The ground-truth centre is where the centre's own row saw it.
+  const SceneDescription global = sideways(0.0, 0.0);
+  const RayScene global_scene(global);
+  const FrameRenderer global_renderer(global_scene);
+  const auto global_truth = compute_ground_truth(global_scene, global_renderer, 0, "f.png");
+  const double row_time = readout * ((*global_truth.center_px)[1] / (scene.camera.height - 1) - 0.5);
+  EXPECT_NEAR((*truth.center_px)[0] - (*global_truth.center_px)[0],
+              -scene.camera.focal_px() * 5.0 * row_time / 10.0, 0.02);
+}
+
+TEST(Wind, JitterGrowsWithTheWindAndIsSeeded) {
+  double rms[3] = {0, 0, 0};
+  const double winds[3] = {0.0, 3.0, 8.0};
+  for (int i = 0; i < 3; ++i) {
+    WindSpec spec;
+    spec.mean_mps = winds[i];
+    const WindModel model(spec, 7, 20.0, 30.0);
+    const WindModel again(spec, 7, 20.0, 30.0);
+    double sum = 0.0;
+    for (int k = 0; k < 200; ++k) {
+      const CameraJitter j = model.at(0.1 * k), same = again.at(0.1 * k);
+      EXPECT_EQ(j.dx_m, same.dx_m);
+      sum += j.dx_m * j.dx_m + j.dy_m * j.dy_m;
+    }
+    rms[i] = std::sqrt(sum / 200);
+  }
+  EXPECT_EQ(rms[0], 0.0);
+  EXPECT_GT(rms[1], 0.01);
+  EXPECT_GT(rms[2], 2.0 * rms[1]);
+  WindSpec spec;
+  spec.mean_mps = 6.0;
+  const WindModel a(spec, 7, 20.0, 30.0), b(spec, 8, 20.0, 30.0);
+  EXPECT_NE(a.at(5.0).dx_m, b.at(5.0).dx_m);
+  // A perfect gimbal removes the tilt; the drift stays.
+  spec.gimbal_stabilization = 1.0;
+  const WindModel steady(spec, 7, 20.0, 30.0);
+  EXPECT_EQ(steady.at(5.0).roll_deg, 0.0);
+  EXPECT_NE(steady.at(5.0).dx_m, 0.0);
+}
+
+// The must-show of the camera-effects issue: with blur, wind jitter and lens
+// distortion all on, the ground-truth centre is still where the image shows it.
+TEST(Effects, GroundTruthCentreMatchesTheImageWithBlurJitterAndDistortion) {
+  SceneDescription scene = still_scene(5.0, 70.0, {1.1, -0.6});
+  scene.trajectory.start_altitude_m = 5.2;
+  scene.trajectory.end_altitude_m = 1.0;
+  scene.trajectory.descent_speed_mps = 4.0;
+  scene.camera.distortion = barrel();
+  scene.wind.mean_mps = 6.5;
+  scene.exposure.shutter_s = 1.0 / 120.0;
+  scene.render.samples_per_pixel = 36;
+  const RayScene ray_scene(scene);
+  const FrameRenderer renderer(ray_scene);
+  for (int frame : {1, 4}) {
+    const LinearImage image = renderer.render(frame);
+    const auto truth = compute_ground_truth(ray_scene, renderer, frame, "f.png");
+    const Eigen::Vector2d gt((*truth.center_px)[0], (*truth.center_px)[1]);
+    const auto ring = testing::fit_edge_circle(image, gt + Eigen::Vector2d(2.0, -1.0),
+                                               MarkerGeometry::kRingOuterRadius * *truth.marker_width_px);
+    EXPECT_LT((ring.centre - gt).norm(), 0.5) << "frame " << frame;
+  }
+  // The jitter really moved the camera.
+  SceneDescription calm = scene;
+  calm.wind.mean_mps = 0.0;
+  const RayScene calm_scene(calm);
+  const FrameRenderer calm_renderer(calm_scene);
+  EXPECT_NE(compute_ground_truth(ray_scene, renderer, 4, "f").center_px,
+            compute_ground_truth(calm_scene, calm_renderer, 4, "f").center_px);
+}
+
+TEST(AutoExposure, MetersMidGreyAndLagsThenSettles) {
+  SceneDescription scene = still_scene(10.0);
+  scene.trajectory.start_altitude_m = 50.0;
+  scene.trajectory.end_altitude_m = 10.0;
+  scene.exposure.mode = ExposureMode::kAuto;
+  const RayScene ray_scene(scene);
+  const FrameRenderer renderer(ray_scene);
+  const FrameExposure first = renderer.exposure(0), settled = renderer.exposure(200);
+  // Settled: an 18 % grey under the scene's light maps to (pi/4) q K / 78.
+  const SkyLight& sky = renderer.sky();
+  const double grey_radiance = 0.18 * sky.horizontal_lux() / M_PI;
+  EXPECT_NEAR(grey_radiance * luminance(settled.gain), M_PI / 4.0 * 0.65 * 12.5 / 78.0, 1e-3);
+  // The first frame starts ae_initial_error_ev (0.7 EV) over.
+  EXPECT_NEAR(std::log2(luminance(first.gain) / luminance(settled.gain)), 0.7, 0.01);
+  EXPECT_GE(settled.shutter_s, 1.0 / 8000.0);
+  EXPECT_LE(settled.shutter_s, scene.exposure.max_shutter_s);
+  // Evening light: a longer shutter (more blur) and, past 1/30 s, more ISO.
+  SceneDescription evening = scene;
+  evening.lighting.time.hours = 18.3;
+  evening.lighting.time.month = 9;
+  evening.lighting.time.day = 22;
+  const RayScene evening_scene(evening);
+  const FrameRenderer evening_renderer(evening_scene);
+  const FrameExposure late = evening_renderer.exposure(200);
+  EXPECT_GT(late.shutter_s * late.iso, 4.0 * settled.shutter_s * settled.iso);
+  EXPECT_GE(late.shutter_s, settled.shutter_s);
+}
+
 }  // namespace
 }  // namespace ldy::render

@@ -60,7 +60,7 @@ TEST(Rendering, BoxCastsAShadowOfSkyLightOnly) {
   const double shadow_value = image.luma(int(std::lround(ps->x())), int(std::lround(ps->y())));
   const double lit_value = image.luma(int(std::lround(pl->x())), int(std::lround(pl->y())));
   // In shadow only the sky lights the ground; in the sun both do.
-  const Rgb gain = renderer.exposure_gain();
+  const Rgb gain = renderer.exposure(0).gain;
   const Rgb lit_light = sky.sun_normal_lux * sky.sun_direction_world.z() + sky.sky_horizontal_lux;
   const double expected = luminance(gain * sky.sky_horizontal_lux) / luminance(gain * lit_light);
   EXPECT_NEAR(shadow_value / lit_value, expected, 0.02);
