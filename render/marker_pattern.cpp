@@ -28,7 +28,7 @@ double MarkerPattern::albedo(double x, double y) const {
   constexpr double kC = MarkerGeometry::kCentreDiscRadius;
   constexpr double kR = MarkerGeometry::kRingOuterRadius;
   constexpr double kO = MarkerGeometry::kOuterDiscRadius;
-  const bool wedge = in_wedge(x, y);
+  const bool wedge = with_wedge_ && in_wedge(x, y);
   if (r2 >= kO * kO) return wedge ? inks_.white : inks_.dark_grey;
   // Zones inside the outer disc alternate white / black / white; the wedge inverts
   // them and a spoke inverts whatever it crosses.

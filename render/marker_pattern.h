@@ -24,7 +24,10 @@ struct MarkerGeometry {
 
 class MarkerPattern {
  public:
-  explicit MarkerPattern(const MarkerInks& inks = {}) : inks_(inks) {}
+  // with_wedge = false draws the decoy of the paper's section 4.2.3: the same
+  // rings and spokes, no direction wedge.
+  explicit MarkerPattern(const MarkerInks& inks = {}, bool with_wedge = true)
+      : inks_(inks), with_wedge_(with_wedge) {}
 
   // Reflectance at sheet coordinates (x, y) in units of W, origin at the sheet
   // centre, x right and y up seen from above. Outside |x|, |y| <= 0.5 returns -1.
@@ -43,6 +46,7 @@ class MarkerPattern {
 
  private:
   MarkerInks inks_;
+  bool with_wedge_ = true;
 };
 
 }  // namespace ldy::render

@@ -35,7 +35,8 @@ double value_noise(double x, double y, uint32_t seed) {
 }  // namespace
 
 RayScene::RayScene(const SceneDescription& description)
-    : description_(description), marker_pattern_(description.marker.inks) {
+    : description_(description), marker_pattern_(description.marker.inks),
+      decoy_pattern_(description.marker.inks, false) {
   // No thread count here: Embree would install a process-wide TBB limit. Its
   // BVH builders are deterministic, which tests/render checks across --threads.
   device_ = rtcNewDevice("set_affinity=0");
@@ -52,6 +53,7 @@ RayScene::RayScene(const SceneDescription& description)
     add_height_field_ground();
   if (description.marker.enabled) add_marker();
   if (!description.boxes.empty()) add_boxes();
+  if (!description.decals.empty()) add_decals();
   rtcCommitScene(scene_);
   if (!embree_error_.empty()) {
     rtcReleaseScene(scene_);
@@ -193,6 +195,38 @@ void RayScene::add_boxes() {
       for (unsigned v : f) quads.push_back(first + v);
   }
   boxes_id_ = attach_quads(xyz, quads);
+}
+
+// Decals lie 1 mm above the ground, below the marker plane (z = 0).
+void RayScene::add_decals() {
+  std::vector<float> xyz;
+  std::vector<unsigned> quads;
+  for (const Decal& d : description_.decals) {
+    const double h = d.radius_m;
+    const double z = terrain_height(d.centre_m.x(), d.centre_m.y()) - kGroundBelowMarker_m + 0.001;
+    const unsigned first = unsigned(xyz.size() / 3);
+    for (const auto& c : {Eigen::Vector2d(-h, -h), Eigen::Vector2d(h, -h), Eigen::Vector2d(h, h), Eigen::Vector2d(-h, h)})
+      xyz.insert(xyz.end(), {float(d.centre_m.x() + c.x()), float(d.centre_m.y() + c.y()), float(z)});
+    quads.insert(quads.end(), {first, first + 1, first + 2, first + 3});
+  }
+  decals_id_ = attach_quads(xyz, quads);
+}
+
+double RayScene::decal_albedo(unsigned index, double x, double y) const {
+  const Decal& d = description_.decals[index];
+  const double dx = x - d.centre_m.x(), dy = y - d.centre_m.y();
+  const double r = std::hypot(dx, dy) / d.radius_m;
+  switch (d.kind) {
+    case DecalKind::kDisc: return r < 1.0 ? d.albedo : -1.0;
+    case DecalKind::kRing: return (r < 1.0 && r >= d.inner_ratio) ? d.albedo : -1.0;
+    case DecalKind::kDecoy: {
+      const double yaw = d.yaw_deg * M_PI / 180.0, c = std::cos(yaw), s = std::sin(yaw);
+      // Sheet coordinates in units of its width 2 * radius.
+      const double sx = (c * dx + s * dy) / (2.0 * d.radius_m), sy = (-s * dx + c * dy) / (2.0 * d.radius_m);
+      return decoy_pattern_.albedo(sx, sy);
+    }
+  }
+  return -1.0;
 }
 
 }  // namespace ldy::render

@@ -30,6 +30,9 @@ class RayScene {
   unsigned ground_skirt_geometry() const { return skirt_id_; }
   unsigned marker_geometry() const { return marker_id_; }
   unsigned boxes_geometry() const { return boxes_id_; }
+  unsigned decals_geometry() const { return decals_id_; }
+  // Reflectance of decal `index` at world (x, y), or -1 outside its shape.
+  double decal_albedo(unsigned index, double x, double y) const;
   bool is_ground(unsigned geom_id) const { return geom_id == ground_id_ || geom_id == skirt_id_; }
 
   const GroundTexture& ground_texture() const { return *ground_texture_; }
@@ -48,6 +51,7 @@ class RayScene {
   void add_height_field_ground();
   void add_marker();
   void add_boxes();
+  void add_decals();
   unsigned attach_quads(const std::vector<float>& xyz, const std::vector<unsigned>& quads);
 
   SceneDescription description_;
@@ -57,8 +61,10 @@ class RayScene {
   unsigned skirt_id_ = RTC_INVALID_GEOMETRY_ID;
   unsigned marker_id_ = RTC_INVALID_GEOMETRY_ID;
   unsigned boxes_id_ = RTC_INVALID_GEOMETRY_ID;
+  unsigned decals_id_ = RTC_INVALID_GEOMETRY_ID;
   std::unique_ptr<GroundTexture> ground_texture_;
   MarkerPattern marker_pattern_;
+  MarkerPattern decoy_pattern_;
   uint32_t terrain_seed_ = 0;
   std::string embree_error_;
 };

@@ -289,8 +289,17 @@ void FrameRenderer::render_tile(int frame, const PinholeCamera& cam, const Frame
   const float mcos = float(marker_from_world_d(0, 0)), msin = float(marker_from_world_d(0, 1));
   const float mx = float(marker_centre.x()), my = float(marker_centre.y());
   const unsigned marker_geom = scene_.marker_geometry(), boxes_geom = scene_.boxes_geometry();
+  const unsigned decals_geom = scene_.decals_geometry();
   const float inf = std::numeric_limits<float>::infinity();
   const bool distorted = d.camera.distortion.enabled();
+  const bool drone_shadow = shadows && d.drone_shadow;
+  float drone_min[3], drone_max[3];
+  for (int c = 0; c < 3; ++c) {
+    // Centred above the camera, its bottom 5 cm over the lens.
+    const double centre = origin_d[c] + (c == 2 ? 0.05 + 0.5 * d.drone_size_m.z() : 0.0);
+    drone_min[c] = float(centre - 0.5 * d.drone_size_m[c]);
+    drone_max[c] = float(centre + 0.5 * d.drone_size_m[c]);
+  }
   // Koschmieder: extinction 3.912 / V per metre of the ray's length.
   const bool fog = d.atmosphere.fog_visibility_m > 0.0;
   const float extinction = fog ? float(3.912 / d.atmosphere.fog_visibility_m) : 0.0f;
@@ -458,8 +467,10 @@ void FrameRenderer::render_tile(int frame, const PinholeCamera& cam, const Frame
           shadow_valid[k] = (shadows & (cos_sun[k] > 0.0f)) ? -1 : 0;
         }
 
-        // Loop C: reflectance by material (the sky for rays that missed).
+        // Loop C: reflectance by material (the sky for rays that missed). A
+        // decal's square outside its painted shape shows the ground.
         lookup.count = 0;
+        double decal_value = -1.0;
         for (int k = 0; k < kPacket; ++k) {
           if (!valid[k]) continue;
           const unsigned geom = primary.hit.geomID[k];
@@ -480,6 +491,9 @@ void FrameRenderer::render_tile(int frame, const PinholeCamera& cam, const Frame
           } else if (geom == boxes_geom) {
             const Eigen::Vector3d& a = d.boxes[primary.hit.primID[k] / 6].albedo;
             for (int c = 0; c < 3; ++c) albedo[c][k] = float(a[c]);
+          } else if (geom == decals_geom &&
+                     (decal_value = scene_.decal_albedo(primary.hit.primID[k], hit_point[0][k], hit_point[1][k])) >= 0.0) {
+            albedo[0][k] = albedo[1][k] = albedo[2][k] = float(decal_value);
           } else if (have_ground[k]) {
             for (int c = 0; c < 3; ++c) albedo[c][k] = ground[c][k];
           } else {
@@ -506,6 +520,23 @@ void FrameRenderer::render_tile(int frame, const PinholeCamera& cam, const Frame
           }
         }
         if (shadows) rtcOccluded16(shadow_valid, scene_.handle(), &shadow_context, &shadow);
+        if (drone_shadow) {
+          // The drone's body, a box just above the camera, by the slab test.
+          for (int k = 0; k < kPacket; ++k) {
+            if (!shadow_valid[k] || shadow.tfar[k] < 0.0f) continue;
+            const float o[3] = {shadow.org_x[k], shadow.org_y[k], shadow.org_z[k]};
+            const float l[3] = {shadow.dir_x[k], shadow.dir_y[k], shadow.dir_z[k]};
+            float near = 0.0f, far = inf;
+            for (int c = 0; c < 3; ++c) {
+              const float inv = 1.0f / l[c];
+              float a = (drone_min[c] - o[c]) * inv, b = (drone_max[c] - o[c]) * inv;
+              if (a > b) std::swap(a, b);
+              near = std::max(near, a);
+              far = std::min(far, b);
+            }
+            if (near <= far) shadow.tfar[k] = -inf;
+          }
+        }
 
         // Loop D: accumulate.
         float direct[kPacket];

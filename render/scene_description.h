@@ -92,6 +92,19 @@ struct BoxObject {
   Eigen::Vector3d albedo{0.5, 0.5, 0.5};
 };
 
+// A flat target painted on the ground: the circular distractors of the
+// paper's section 4.2.3. Outside its shape the ground shows through.
+enum class DecalKind { kDisc, kRing, kDecoy };
+
+struct Decal {
+  DecalKind kind = DecalKind::kDisc;
+  Eigen::Vector2d centre_m = Eigen::Vector2d::Zero();
+  double radius_m = 0.5;      // disc and ring: outer radius; decoy: half its sheet
+  double inner_ratio = 0.6;   // ring: inner radius / outer radius
+  double yaw_deg = 0.0;
+  double albedo = 0.85;       // disc and ring paint
+};
+
 struct LightingSpec {
   double latitude_deg = 37.5585;    // Dongguk University, Seoul (the paper's site)
   double longitude_deg = 126.9986;
@@ -145,6 +158,10 @@ struct SceneDescription {
   MarkerPlacement marker;
   GroundSpec ground;
   std::vector<BoxObject> boxes;
+  std::vector<Decal> decals;
+  // The drone's body (a box above the camera) casts its shadow on the ground.
+  bool drone_shadow = true;
+  Eigen::Vector3d drone_size_m{0.29, 0.29, 0.2};
   LightingSpec lighting;
   WindSpec wind;
   ExposureSpec exposure;

@@ -161,6 +161,10 @@ class Section {
     }
   }
 
+  // A uniform number in [0, 1) for a named draw, from the same Philox stream
+  // as the distributions (for generated placements).
+  double uniform_for(const std::string& field) const { return uniforms(field)[0]; }
+
   const YAML::Node& node() const { return node_; }
   const std::string& file() const { return file_; }
   uint64_t seed() const { return seed_; }
@@ -350,6 +354,130 @@ render::SceneDescription parse(const YAML::Node& root, const std::string& file, 
       }
     }
     resolved["boxes"] = out;
+  }
+  d.drone_shadow = top.boolean("drone_shadow", true);
+  {
+    const YAML::Node list = top.get("decals");
+    YAML::Node out(YAML::NodeType::Sequence);
+    if (list && !list.IsNull()) {
+      if (!list.IsSequence()) top.fail(list, "decals", "expected a list of decals");
+      for (size_t i = 0; i < list.size(); ++i) {
+        YAML::Node item_resolved(YAML::NodeType::Map);
+        Section c(list[i], "decals[" + std::to_string(i) + "]", file, item_resolved, seed, sequence);
+        Decal decal;
+        const std::string kind = c.option("kind", "disc", {"disc", "ring", "decoy"});
+        decal.kind = kind == "disc" ? DecalKind::kDisc : kind == "ring" ? DecalKind::kRing : DecalKind::kDecoy;
+        decal.centre_m.x() = c.number("x_m", 0.0, -1000.0, 1000.0);
+        decal.centre_m.y() = c.number("y_m", 0.0, -1000.0, 1000.0);
+        decal.radius_m = c.number("radius_m", 0.5, 0.01, 20.0);
+        decal.inner_ratio = c.number("inner_ratio", 0.6, 0.0, 0.99);
+        decal.yaw_deg = c.number("yaw_deg", 0.0, -3600.0, 3600.0);
+        decal.albedo = c.number("albedo", 0.85, 0.0, 1.0);
+        c.reject_unused();
+        d.decals.push_back(decal);
+        out.push_back(item_resolved);
+      }
+    }
+    resolved["decals"] = out;
+  }
+  {
+    // Randomised clutter, expanded here into explicit boxes and decals (the
+    // resolved scene lists them, so that it reloads to the same scene).
+    Section s = top.child("distractors");
+    const int discs = s.integer("discs", 0, 0, 100), rings = s.integer("rings", 0, 0, 100);
+    const int decoys = s.integer("decoys", 0, 0, 100), poles = s.integer("poles", 0, 0, 100);
+    const int lines = s.integer("paint_lines", 0, 0, 100), covers = s.integer("covers", 0, 0, 10);
+    const double area = s.number("area_radius_m", 15.0, 1.0, 500.0);
+    const double clearance = s.number("clearance_m", 1.2, 0.0, 100.0);
+    if (clearance >= area) s.fail(s.raw("clearance_m"), s.key_path("clearance_m"), "must be less than area_radius_m");
+    s.reject_unused();
+    auto u = [&](const std::string& what, int i) { return s.uniform_for("distractors." + what + "." + std::to_string(i)); };
+    // A point of the annulus clearance..area around the marker, uniform in area.
+    auto place = [&](const std::string& what, int i) {
+      const double r = std::sqrt(clearance * clearance + (area * area - clearance * clearance) * u(what + ".r", i));
+      const double a = 2.0 * M_PI * u(what + ".a", i);
+      return Eigen::Vector2d(d.marker.x_m + r * std::cos(a), d.marker.y_m + r * std::sin(a));
+    };
+    auto lerp = [](double a, double b, double t) { return a + (b - a) * t; };
+    YAML::Node boxes_out = resolved["boxes"], decals_out = resolved["decals"];
+    auto record_decal = [&](const Decal& c, const char* kind) {
+      d.decals.push_back(c);
+      YAML::Node n(YAML::NodeType::Map);
+      n["kind"] = kind;
+      n["x_m"] = c.centre_m.x();
+      n["y_m"] = c.centre_m.y();
+      n["radius_m"] = c.radius_m;
+      n["inner_ratio"] = c.inner_ratio;
+      n["yaw_deg"] = c.yaw_deg;
+      n["albedo"] = c.albedo;
+      decals_out.push_back(n);
+    };
+    auto record_box = [&](const BoxObject& b) {
+      d.boxes.push_back(b);
+      YAML::Node n(YAML::NodeType::Map);
+      n["x_m"] = b.centre_m.x();
+      n["y_m"] = b.centre_m.y();
+      YAML::Node size(YAML::NodeType::Sequence), albedo(YAML::NodeType::Sequence);
+      for (int k = 0; k < 3; ++k) {
+        size.push_back(b.size_m[k]);
+        albedo.push_back(b.albedo[k]);
+      }
+      size.SetStyle(YAML::EmitterStyle::Flow);
+      albedo.SetStyle(YAML::EmitterStyle::Flow);
+      n["size_m"] = size;
+      n["yaw_deg"] = b.yaw_deg;
+      n["albedo"] = albedo;
+      boxes_out.push_back(n);
+    };
+    for (int i = 0; i < discs; ++i) {
+      Decal c;
+      c.centre_m = place("disc", i);
+      c.radius_m = lerp(0.3, 0.8, u("disc.size", i));
+      record_decal(c, "disc");
+    }
+    for (int i = 0; i < rings; ++i) {
+      Decal c;
+      c.kind = DecalKind::kRing;
+      c.centre_m = place("ring", i);
+      c.radius_m = lerp(0.4, 0.8, u("ring.size", i));
+      c.inner_ratio = lerp(0.5, 0.75, u("ring.inner", i));
+      record_decal(c, "ring");
+    }
+    for (int i = 0; i < decoys; ++i) {
+      Decal c;
+      c.kind = DecalKind::kDecoy;
+      c.centre_m = place("decoy", i);
+      c.radius_m = 0.5 * d.marker.size_m;
+      c.yaw_deg = 360.0 * u("decoy.yaw", i);
+      record_decal(c, "decoy");
+    }
+    for (int i = 0; i < poles; ++i) {
+      BoxObject b;
+      b.centre_m = place("pole", i);
+      const double side = lerp(0.12, 0.2, u("pole.side", i));
+      b.size_m = Eigen::Vector3d(side, side, lerp(2.0, 5.0, u("pole.height", i)));
+      b.albedo = Eigen::Vector3d(0.4, 0.4, 0.42);
+      record_box(b);
+    }
+    for (int i = 0; i < lines; ++i) {
+      BoxObject b;
+      b.centre_m = place("line", i);
+      b.size_m = Eigen::Vector3d(lerp(3.0, 10.0, u("line.length", i)), lerp(0.1, 0.15, u("line.width", i)), 0.002);
+      b.yaw_deg = 180.0 * u("line.yaw", i);
+      b.albedo = Eigen::Vector3d(0.8, 0.8, 0.75);
+      record_box(b);
+    }
+    for (int i = 0; i < covers; ++i) {
+      // An object lying across the sheet's edge: it hides part of the marker.
+      BoxObject b;
+      const double r = lerp(0.45, 0.7, u("cover.r", i)) * d.marker.size_m, a = 2.0 * M_PI * u("cover.a", i);
+      b.centre_m = Eigen::Vector2d(d.marker.x_m + r * std::cos(a), d.marker.y_m + r * std::sin(a));
+      b.size_m = Eigen::Vector3d(lerp(0.3, 0.6, u("cover.x", i)), lerp(0.3, 0.6, u("cover.y", i)), lerp(0.1, 0.3, u("cover.z", i)));
+      b.yaw_deg = 90.0 * u("cover.yaw", i);
+      b.albedo = Eigen::Vector3d(0.35, 0.25, 0.15);
+      record_box(b);
+    }
+    resolved.remove("distractors");
   }
   {
     Section s = top.child("lighting");
