@@ -19,3 +19,16 @@ lighting:
   time_of_day: afternoon
   date: "2017-07-14"
   cloud_cover: 0.0
+wind:
+  mean_mps: 6.5                 # Table 5
+  direction_deg: {uniform: [0, 360]}
+exposure:
+  mode: auto                    # the Phantom 4's auto shutter (8 s .. 1/8000 s) and ISO (100 .. 3200)
+  rolling_shutter_s: 0.02
+sensor:
+  noise: true
+distractors:                    # the other circular targets of Figure 21b,c
+  discs: {choice: [0, 1, 2]}
+  rings: {choice: [0, 1]}
+  decoys: {choice: [0, 1]}
+  area_radius_m: 8

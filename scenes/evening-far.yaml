@@ -1,5 +1,5 @@
 # Paper preset (Table 5 of Nguyen et al. 2018): evening, far (50 m to 10 m),
-# landing speed 6 m/s, autumn (fog comes with the camera-effects issue).
+# landing speed 6 m/s, autumn, foggy.
 name: evening-far
 seed: 31
 trajectory:
@@ -19,3 +19,18 @@ lighting:
   time_of_day: evening
   date: "2017-09-22"
   cloud_cover: 0.0
+wind:
+  mean_mps: 7.2                 # Table 5
+  direction_deg: {uniform: [0, 360]}
+exposure:
+  mode: auto                    # the Phantom 4's auto shutter (8 s .. 1/8000 s) and ISO (100 .. 3200)
+  rolling_shutter_s: 0.02
+sensor:
+  noise: true
+atmosphere:
+  fog_visibility_m: {uniform: [300, 600]}   # the paper's foggy evening
+distractors:                    # the other circular targets of Figure 21b,c
+  discs: {choice: [0, 1, 2]}
+  rings: {choice: [0, 1]}
+  decoys: {choice: [0, 1]}
+  area_radius_m: 8

@@ -19,3 +19,11 @@ lighting:
   time_of_day: morning
   date: "2017-10-16"
   cloud_cover: 0.0
+wind:
+  mean_mps: 5.2                 # Table 5
+  direction_deg: {uniform: [0, 360]}
+exposure:
+  mode: auto                    # the Phantom 4's auto shutter (8 s .. 1/8000 s) and ISO (100 .. 3200)
+  rolling_shutter_s: 0.02
+sensor:
+  noise: true

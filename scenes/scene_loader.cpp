@@ -76,7 +76,12 @@ class Section {
 
   int integer(const std::string& key, int fallback, int lo, int hi) {
     const YAML::Node n = get(key);
-    const double v = n ? draw_number(n, key_path(key)) : fallback;
+    double v = n ? draw_number(n, key_path(key)) : fallback;
+    // {uniform: [a, b]} on an integer field draws a whole number in a..b.
+    if (n && n.IsMap() && n["uniform"]) {
+      const double a = std::ceil(n["uniform"][0].as<double>()), b = std::floor(n["uniform"][1].as<double>());
+      v = std::min(b, a + std::floor((b - a + 1.0) * uniforms(key_path(key))[0]));
+    }
     if (n && v != std::floor(v)) fail(n, key_path(key), "expected an integer, got " + format(v));
     check_range(n, key, v, lo, hi);
     resolved_[key] = int(v);

@@ -362,5 +362,69 @@ TEST(AutoExposure, MetersMidGreyAndLagsThenSettles) {
   EXPECT_GE(late.shutter_s, settled.shutter_s);
 }
 
+TEST(Distractors, DecoyHasTheRingsButNoDirectionWedge) {
+  SceneDescription scene = still_scene(5.0, 0.0, {0.9, 0.0});
+  Decal decoy;
+  decoy.kind = DecalKind::kDecoy;
+  decoy.centre_m = Eigen::Vector2d(1.8, 0.0);
+  decoy.radius_m = 0.5;
+  scene.decals.push_back(decoy);
+  Decal disc;
+  disc.centre_m = Eigen::Vector2d(0.0, 1.6);
+  disc.radius_m = 0.3;
+  scene.decals.push_back(disc);
+  const RayScene ray_scene(scene);
+  const FrameRenderer renderer(ray_scene);
+  const LinearImage image = renderer.render(0);
+  const PinholeCamera cam = renderer.camera(0);
+  const double width = cam.focal_px() / 5.0;
+  // The longest dark arc at r = 0.4 W: ~43 deg on the marker, a spoke's ~2 deg on the decoy.
+  auto longest_dark_arc_deg = [&](const Eigen::Vector2d& centre) {
+    constexpr int kSamples = 720;
+    std::vector<double> v(kSamples);
+    double lo = 1e9, hi = -1e9;
+    for (int i = 0; i < kSamples; ++i) {
+      const double a = 2 * M_PI * i / kSamples;
+      v[i] = testing::sample_luma(image, centre.x() + 0.4 * width * std::cos(a), centre.y() - 0.4 * width * std::sin(a));
+      lo = std::min(lo, v[i]);
+      hi = std::max(hi, v[i]);
+    }
+    int best = 0, run = 0;
+    for (int i = 0; i < 2 * kSamples; ++i) best = std::max(best, run = v[i % kSamples] < 0.5 * (lo + hi) ? run + 1 : 0);
+    return std::min(best, kSamples) * 360.0 / kSamples;
+  };
+  EXPECT_GT(longest_dark_arc_deg(*cam.project({0, 0, 0})), 35.0);
+  EXPECT_LT(longest_dark_arc_deg(*cam.project({1.8, 0, -0.002})), 8.0);
+  // The disc is paint; just beyond its rim the ground shows.
+  const auto inside = cam.project({0.0, 1.6, -0.002}), outside = cam.project({0.0, 1.6 + 0.45, -0.002});
+  EXPECT_NEAR(image.luma(int(inside->x()), int(inside->y())), 0.85 * scene.render.exposure_key, 0.01);
+  EXPECT_NEAR(image.luma(int(outside->x()), int(outside->y())), 0.5 * scene.render.exposure_key, 0.01);
+}
+
+TEST(Distractors, TheDroneCastsItsShadowBelowItAwayFromTheSun) {
+  SceneDescription scene = still_scene(2.0);
+  scene.marker.enabled = false;
+  scene.lighting.shadows = true;
+  scene.lighting.time.month = 6;  // a high summer sun: the shadow lands in view
+  scene.lighting.time.day = 21;
+  scene.lighting.time.hours = 12.5;
+  scene.render.samples_per_pixel = 4;
+  const RayScene ray_scene(scene);
+  const FrameRenderer renderer(ray_scene);
+  const LinearImage image = renderer.render(0);
+  scene.drone_shadow = false;
+  const LinearImage without = render_still(scene);
+  // The body's centre is 0.15 m over the lens; its shadow falls along -sun.
+  const Eigen::Vector3d sun = renderer.sky().sun_direction_world;
+  const Eigen::Vector3d body(0.0, 0.0, 2.0 + 0.05 + 0.1);
+  const Eigen::Vector3d shadow = body - sun * ((body.z() + 0.003) / sun.z());
+  const auto p = renderer.camera(0).project(shadow);
+  ASSERT_TRUE(p);
+  ASSERT_TRUE(p->x() >= 0 && p->y() >= 0 && p->x() < image.width && p->y() < image.height) << p->transpose();
+  const double dark = image.luma(int(p->x()), int(p->y())), lit = without.luma(int(p->x()), int(p->y()));
+  EXPECT_LT(dark, 0.5 * lit);
+  EXPECT_NEAR(image.luma(10, 10), without.luma(10, 10), 1e-6);  // elsewhere, unchanged
+}
+
 }  // namespace
 }  // namespace ldy::render

@@ -2,6 +2,7 @@
 
 #include "scenes/recipe.h"
 
+#include <cmath>
 #include <filesystem>
 #include <fstream>
 
@@ -132,6 +133,27 @@ INSTANTIATE_TEST_SUITE_P(
         BadInput{"atmosphere:\n  fog_visibility_m: 5\n", "test.yaml:2:", "atmosphere.fog_visibility_m"},
         BadInput{"sensor:\n  iso: 50\n", "test.yaml:2:", "sensor.iso"},
         BadInput{"sensor:\n  gain: 2\n", "test.yaml:2:", "sensor.gain"}));
+
+TEST(SceneLoader, DistractorsExpandIntoBoxesAndDecalsThatReload) {
+  const std::string yaml = "distractors: {discs: 3, rings: 2, decoys: 1, poles: {choice: [1, 2]}, paint_lines: 2, covers: 1}\n";
+  const auto first = load_scene_text(yaml, "t", LoadOptions{9, 0});
+  const auto& d = first.description;
+  EXPECT_EQ(d.decals.size(), 6u);
+  EXPECT_GE(d.boxes.size(), 4u);
+  for (const auto& decal : d.decals) {
+    const double r = std::hypot(decal.centre_m.x(), decal.centre_m.y());
+    EXPECT_GE(r, 1.2);
+    EXPECT_LE(r, 15.0);
+  }
+  const auto again = load_scene_text(first.resolved_yaml, "resolved.yaml");
+  ASSERT_EQ(again.description.decals.size(), d.decals.size());
+  ASSERT_EQ(again.description.boxes.size(), d.boxes.size());
+  EXPECT_EQ(again.description.decals[2].centre_m, d.decals[2].centre_m);
+  EXPECT_EQ(again.description.boxes.back().size_m, d.boxes.back().size_m);
+  EXPECT_EQ(again.resolved_yaml, first.resolved_yaml);
+  // Another sequence draws other places.
+  EXPECT_NE(load_scene_text(yaml, "t", LoadOptions{9, 1}).description.decals[0].centre_m, d.decals[0].centre_m);
+}
 
 TEST(SceneLoader, MissingFileIsAnError) {
   EXPECT_THROW(load_scene_file("/nonexistent/scene.yaml"), SceneError);
