@@ -7,6 +7,7 @@
 // BM_RenderCommand is the figure the renderer issue asks for (target 20 frames/s);
 // BM_PacketRays is Embree's own packet rate on the same frame, the floor.
 #include <filesystem>
+#include <fstream>
 #include <limits>
 
 #include <benchmark/benchmark.h>
@@ -89,6 +90,41 @@ void BM_RenderCommand(benchmark::State& state) {
   state.counters["frames/s"] = benchmark::Counter(double(frames), benchmark::Counter::kIsRate);
 }
 BENCHMARK(BM_RenderCommand)->Unit(benchmark::kMillisecond)->UseRealTime()->Iterations(1);
+
+// The same command with every camera effect on (the camera-effects issue):
+// motion blur (each of the 4 samples at its own time in the shutter), a
+// rolling shutter, wind jitter, auto exposure, sensor noise, fog, lens
+// distortion, distractors and the drone's shadow.
+void BM_RenderCommandAllEffects(benchmark::State& state) {
+  const auto dir = std::filesystem::temp_directory_path() / "ldy_bench_effects";
+  const auto scene_path = std::filesystem::temp_directory_path() / "ldy_bench_effects.yaml";
+  // The default scene plus the effects; the lens goes into its camera section.
+  std::string text = tools::builtin_default_scene();
+  const std::string axis_line = "  fov_axis: diagonal";
+  text.replace(text.find(axis_line), axis_line.size(), axis_line + "\n  distortion: {k1: -0.08, k2: 0.01}");
+  text += R"(wind: {mean_mps: 6.5, direction_deg: 30}
+exposure: {mode: manual, shutter_s: 0.01, iso: 400, rolling_shutter_s: 0.02}
+sensor: {noise: true}
+atmosphere: {fog_visibility_m: 800}
+distractors: {discs: 2, rings: 1, decoys: 1, poles: 2, paint_lines: 1, area_radius_m: 10}
+)";
+  std::ofstream(scene_path) << text;
+  int64_t frames = 0;
+  for (auto _ : state) {
+    std::filesystem::remove_all(dir);
+    tools::RenderOptions options;
+    options.scene_path = scene_path.string();
+    options.out_dir = dir.string();
+    options.stride = 4;
+    options.threads = 2;
+    options.quiet = true;
+    if (tools::run_render(options) != 0) state.SkipWithError("ldy render failed");
+    frames += (default_scene().trajectory.frame_count() + 3) / 4;
+  }
+  std::filesystem::remove_all(dir);
+  state.counters["frames/s"] = benchmark::Counter(double(frames), benchmark::Counter::kIsRate);
+}
+BENCHMARK(BM_RenderCommandAllEffects)->Unit(benchmark::kMillisecond)->UseRealTime()->Iterations(1);
 
 // Raw rtcIntersect16 rate on the same scene and camera, as the floor: the
 // default frame's primary rays at 4 per pixel in coherent 4x4 packets, over

@@ -35,7 +35,8 @@ std::vector<uint8_t> to_srgb8(const LinearImage& image) {
   tbb::parallel_for(0, image.height, [&](int y) {
     const size_t first = size_t(y) * row;
     for (size_t i = first; i < first + row; ++i) {
-      const float l = std::clamp(image.rgb[i], 0.0f, 1.0f);
+      const float v = image.rgb[i];
+      const float l = v > 0.0f ? std::min(v, 1.0f) : 0.0f;  // NaN and negatives to black
       out[i] = uint8_t(table.value[int(l * SrgbTable::kSize + 0.5f)]);
     }
   });

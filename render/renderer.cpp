@@ -59,6 +59,32 @@ FrameRenderer::FrameRenderer(const RayScene& scene)
                                                    std::sin(el)));
   }
   airlight_ /= 8.0;
+  const CameraIntrinsics& k = scene.description().camera;
+  if (k.distortion.enabled()) {
+    map_width_ = k.width + 2 * kMapMargin;
+    map_height_ = k.height + 2 * kMapMargin;
+    undistort_map_.resize(size_t(map_width_) * map_height_ * 2);
+    const double f = k.focal_px();
+    tbb::parallel_for(0, map_height_, [&](int j) {
+      for (int i = 0; i < map_width_; ++i) {
+        const Eigen::Vector2d n = k.distortion.undistort(
+            Eigen::Vector2d((i - kMapMargin - k.cx()) / f, (j - kMapMargin - k.cy()) / f));
+        undistort_map_[(size_t(j) * map_width_ + i) * 2] = float(n.x());
+        undistort_map_[(size_t(j) * map_width_ + i) * 2 + 1] = float(n.y());
+      }
+    });
+  }
+}
+
+Eigen::Vector2f FrameRenderer::undistorted(float u, float v) const {
+  const float x = std::clamp(u + float(kMapMargin), 0.0f, float(map_width_ - 2));
+  const float y = std::clamp(v + float(kMapMargin), 0.0f, float(map_height_ - 2));
+  const int i = int(x), j = int(y);
+  const float fx = x - float(i), fy = y - float(j);
+  const float* a = &undistort_map_[(size_t(j) * map_width_ + i) * 2];
+  const float* b = a + size_t(map_width_) * 2;
+  return Eigen::Vector2f((1 - fy) * ((1 - fx) * a[0] + fx * a[2]) + fy * ((1 - fx) * b[0] + fx * b[2]),
+                         (1 - fy) * ((1 - fx) * a[1] + fx * a[3]) + fy * ((1 - fx) * b[1] + fx * b[3]));
 }
 
 FrameExposure FrameRenderer::exposure(int frame) const {
@@ -171,34 +197,30 @@ void FrameRenderer::render(int frame, LinearImage& image) const {
 
 namespace {
 
-// A Poisson draw: Knuth's product of uniforms below a mean of 30, the
-// Gaussian limit N(mean, mean) above (its error there is under 1 % in the
-// variance). Uniforms come from Philox counters (frame, pixel, channel, draw).
-double poisson(double mean, uint64_t seed, uint32_t frame, uint32_t pixel, uint32_t channel,
-               double& gaussian_out) {
-  uint32_t draw = 0;
-  auto next4 = [&] { return philox_uniform4(seed, RandomStream::kSensorNoise, frame, pixel, (channel << 24) | draw++); };
-  const auto first = next4();
-  // The read noise's Gaussian from the same draw (Box-Muller).
-  gaussian_out = std::sqrt(-2.0 * std::log(1.0 - first[0])) * std::cos(2.0 * M_PI * first[1]);
-  if (mean >= 30.0) {
-    const double g = std::sqrt(-2.0 * std::log(1.0 - first[2])) * std::cos(2.0 * M_PI * first[3]);
-    return std::max(0.0, std::round(mean + std::sqrt(mean) * g));
-  }
+// One noisy value: a Poisson draw of `mean` electrons (Knuth's product of
+// uniforms below a mean of 30, the Gaussian limit N(mean, mean) above, whose
+// variance error there is under 1 %) plus Gaussian read noise. One Philox draw
+// of (frame, pixel, channel) gives both Gaussians (Box-Muller, cos and sin).
+double noisy_electrons(double mean, double read_noise, uint64_t seed, uint32_t frame, uint32_t pixel,
+                       uint32_t channel) {
+  const auto u = philox_uniform4(seed, RandomStream::kSensorNoise, frame, pixel, channel);
+  // In double: 1 - u is at least 2^-32, which float would round to 0.
+  const double radius = std::sqrt(-2.0 * std::log(1.0 - u[0]));
+  float s, c;
+  ::sincosf(float(2.0 * M_PI) * float(u[1]), &s, &c);
+  const double read = read_noise * radius * s;
+  if (mean >= 30.0) return std::max(0.0, std::round(mean + std::sqrt(mean) * radius * c)) + read;
   const double limit = std::exp(-mean);
-  double product = 1.0;
-  int count = -1;
-  std::array<double, 4> u = first;
-  int used = 2;
-  do {
-    if (used == 4) {
-      u = next4();
-      used = 0;
+  double product = 1.0 - u[2];
+  int count = 0;
+  for (uint32_t draw = 1; product > limit; ++draw) {
+    const auto more = philox_uniform4(seed, RandomStream::kSensorNoise, frame, pixel, channel | (draw << 8));
+    for (int i = 0; i < 4 && product > limit; ++i) {
+      product *= 1.0 - more[i];
+      ++count;
     }
-    product *= 1.0 - u[used++];
-    ++count;
-  } while (product > limit);
-  return count;
+  }
+  return count + read;
 }
 
 }  // namespace
@@ -213,9 +235,7 @@ void FrameRenderer::add_sensor_noise(int frame, double iso, LinearImage& image) 
       for (int c = 0; c < 3; ++c) {
         float& value = image.at(x, y, c);
         const double electrons = std::clamp(double(value), 0.0, 1.0) * per_unit;
-        double read = 0.0;
-        const double shot = poisson(electrons, seed, uint32_t(frame), pixel, uint32_t(c), read);
-        value = float((shot + sensor.read_noise_e * read) / per_unit);
+        value = float(noisy_electrons(electrons, sensor.read_noise_e, seed, uint32_t(frame), pixel, uint32_t(c)) / per_unit);
       }
     }
   });
@@ -379,9 +399,12 @@ void FrameRenderer::render_tile(int frame, const PinholeCamera& cam, const Frame
             const float f = float(a - j);
             float pose[12];
             for (int i = 0; i < 12; ++i) pose[i] = motion.knots[j][i] + f * (motion.knots[j + 1][i] - motion.knots[j][i]);
-            Eigen::Vector2d n((sample_u[k] - cx) * inv_f, (sample_v[k] - cy) * inv_f);
-            if (distorted) n = d.camera.distortion.undistort(n);
-            const float nx = float(n.x()), ny = float(n.y());
+            float nx = (sample_u[k] - cx) * inv_f, ny = (sample_v[k] - cy) * inv_f;
+            if (distorted) {
+              const Eigen::Vector2f n = undistorted(sample_u[k], sample_v[k]);
+              nx = n.x();
+              ny = n.y();
+            }
             for (int c = 0; c < 3; ++c) {
               ray_org[c][k] = pose[c];
               ray_dir[c][k] = pose[3 + c] * nx + pose[6 + c] * ny + pose[9 + c];
@@ -396,10 +419,11 @@ void FrameRenderer::render_tile(int frame, const PinholeCamera& cam, const Frame
         } else if (distorted) {
           // Through the lens: undo the distortion of each sample position.
           for (int k = 0; k < kPacket; ++k) {
-            const Eigen::Vector3d dir = cam.ray_direction(sample_u[k], sample_v[k]);
-            ray_dir[0][k] = primary.ray.dir_x[k] = float(dir.x());
-            ray_dir[1][k] = primary.ray.dir_y[k] = float(dir.y());
-            ray_dir[2][k] = primary.ray.dir_z[k] = float(dir.z());
+            const Eigen::Vector2f n = undistorted(sample_u[k], sample_v[k]);
+            for (int c = 0; c < 3; ++c) ray_dir[c][k] = axis[0][c] * n.x() + axis[1][c] * n.y() + axis[2][c];
+            primary.ray.dir_x[k] = ray_dir[0][k];
+            primary.ray.dir_y[k] = ray_dir[1][k];
+            primary.ray.dir_z[k] = ray_dir[2][k];
           }
         }
         rtcIntersect16(valid, scene_.handle(), &primary_context, &primary);

@@ -70,6 +70,12 @@ class FrameRenderer {
   const RayScene& scene_;
   SkyLight sky_;
   WindModel wind_;
+  // Lens undistortion, precomputed at every pixel (with a margin for the pixel
+  // filter) and interpolated per sample: normalised (x, y) pairs.
+  std::vector<float> undistort_map_;
+  int map_width_ = 0, map_height_ = 0;
+  static constexpr int kMapMargin = 6;
+  Eigen::Vector2f undistorted(float u, float v) const;
   double horizontal_lux_ = 1.0;  // sun and sky on a horizontal plane
   Rgb balance_ = Rgb::Ones();    // white balance
   Rgb airlight_;                 // fog's airlight radiance (cd/m^2)
