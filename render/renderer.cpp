@@ -197,30 +197,20 @@ void FrameRenderer::render(int frame, LinearImage& image) const {
 
 namespace {
 
-// One noisy value: a Poisson draw of `mean` electrons (Knuth's product of
-// uniforms below a mean of 30, the Gaussian limit N(mean, mean) above, whose
-// variance error there is under 1 %) plus Gaussian read noise. One Philox draw
-// of (frame, pixel, channel) gives both Gaussians (Box-Muller, cos and sin).
-double noisy_electrons(double mean, double read_noise, uint64_t seed, uint32_t frame, uint32_t pixel,
-                       uint32_t channel) {
-  const auto u = philox_uniform4(seed, RandomStream::kSensorNoise, frame, pixel, channel);
-  // In double: 1 - u is at least 2^-32, which float would round to 0.
-  const double radius = std::sqrt(-2.0 * std::log(1.0 - u[0]));
-  float s, c;
-  ::sincosf(float(2.0 * M_PI) * float(u[1]), &s, &c);
-  const double read = read_noise * radius * s;
-  if (mean >= 30.0) return std::max(0.0, std::round(mean + std::sqrt(mean) * radius * c)) + read;
+// Knuth's Poisson draw (product of uniforms) for a small mean, with uniforms
+// from Philox counters (frame, pixel, channel, draw).
+int knuth_poisson(double mean, uint64_t seed, uint32_t frame, uint32_t pixel, uint32_t channel) {
   const double limit = std::exp(-mean);
-  double product = 1.0 - u[2];
-  int count = 0;
+  double product = 1.0;
+  int count = -1;
   for (uint32_t draw = 1; product > limit; ++draw) {
-    const auto more = philox_uniform4(seed, RandomStream::kSensorNoise, frame, pixel, channel | (draw << 8));
+    const auto u = philox_uniform4(seed, RandomStream::kSensorNoise, frame, pixel, channel | (draw << 8));
     for (int i = 0; i < 4 && product > limit; ++i) {
-      product *= 1.0 - more[i];
+      product *= 1.0 - u[i];
       ++count;
     }
   }
-  return count + read;
+  return count;
 }
 
 }  // namespace
@@ -229,13 +219,30 @@ void FrameRenderer::add_sensor_noise(int frame, double iso, LinearImage& image) 
   const SensorSpec& sensor = scene_.description().sensor;
   const double per_unit = sensor.full_well_e * 100.0 / iso;
   const uint64_t seed = scene_.description().seed;
+  const double read_variance = sensor.read_noise_e * sensor.read_noise_e;
+  // Per pixel one Philox draw gives four Gaussians (two Box-Muller pairs), one
+  // per channel. From 30 electrons up, shot plus read noise is the Gaussian
+  // N(n, n + read^2) (the Poisson's normal limit, variance error under 1 %);
+  // below, Knuth's exact Poisson draw plus the Gaussian read noise.
   tbb::parallel_for(0, image.height, [&](int y) {
     for (int x = 0; x < image.width; ++x) {
       const uint32_t pixel = uint32_t(y) * uint32_t(image.width) + uint32_t(x);
+      const auto u = philox_uniform4(seed, RandomStream::kSensorNoise, uint32_t(frame), pixel, 0);
+      double gauss[4];
+      for (int pair = 0; pair < 2; ++pair) {
+        // In double: 1 - u is at least 2^-32, which float would round to 0.
+        const double radius = std::sqrt(-2.0 * std::log(1.0 - u[2 * pair]));
+        const double angle = 2.0 * M_PI * u[2 * pair + 1];
+        gauss[2 * pair] = radius * std::cos(angle);
+        gauss[2 * pair + 1] = radius * std::sin(angle);
+      }
       for (int c = 0; c < 3; ++c) {
         float& value = image.at(x, y, c);
-        const double electrons = std::clamp(double(value), 0.0, 1.0) * per_unit;
-        value = float(noisy_electrons(electrons, sensor.read_noise_e, seed, uint32_t(frame), pixel, uint32_t(c)) / per_unit);
+        const double n = std::clamp(double(value), 0.0, 1.0) * per_unit;
+        const double electrons =
+            n >= 30.0 ? n + std::sqrt(n + read_variance) * gauss[c]
+                      : knuth_poisson(n, seed, uint32_t(frame), pixel, uint32_t(c + 1)) + sensor.read_noise_e * gauss[c];
+        value = float(electrons / per_unit);
       }
     }
   });

@@ -143,8 +143,11 @@ TEST(Fog, DistantGroundTurnsIntoAirlight) {
 // Shot noise is Poisson in electrons and read noise Gaussian: the variance of
 // a pixel of mean value v is v / E + (sigma_read / E)^2, E = electrons per unit.
 TEST(SensorNoise, VarianceFollowsThePoissonGaussianModelAtTwoIsos) {
-  for (double iso : {100.0, 1600.0}) {
+  // ISO 100 and 1600 on a mid-grey ground (thousands and a hundred electrons),
+  // and ISO 3200 on a dark one (about 6 electrons: the exact Poisson branch).
+  for (const auto& [iso, albedo] : {std::pair{100.0, 0.5}, std::pair{1600.0, 0.5}, std::pair{3200.0, 0.05}}) {
     SceneDescription scene = still_scene(10.0);
+    scene.ground.texture.uniform_albedo = Eigen::Vector3d::Constant(albedo);
     scene.marker.enabled = false;
     scene.render.samples_per_pixel = 1;
     const LinearImage clean = render_still(scene);
