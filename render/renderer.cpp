@@ -105,8 +105,13 @@ FrameExposure FrameRenderer::exposure(int frame) const {
       out.iso = e.iso;
     } else {
       // Reflected-light metering (K = 12.5) of a grey-world scene, 18 % of the
-      // horizontal illuminance, settling from an initial error with a lag.
-      const double metered = 0.18 * horizontal_lux_ / M_PI;
+      // horizontal illuminance, seen through the fog at the frame's altitude,
+      // settling from an initial error with a lag.
+      double metered = 0.18 * horizontal_lux_ / M_PI;
+      if (d.atmosphere.fog_visibility_m > 0.0) {
+        const double through = std::exp(-3.912 * d.trajectory.altitude_m(frame) / d.atmosphere.fog_visibility_m);
+        metered = metered * through + luminance(airlight_) * (1.0 - through);
+      }
       const double target = std::log2(12.5 * n2 / metered);
       const double now = target + e.ae_initial_error_ev * std::exp(-d.trajectory.time_s(frame) / e.ae_time_constant_s);
       const double product = std::exp2(now);  // shutter seconds x ISO
