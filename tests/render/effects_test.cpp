@@ -24,6 +24,38 @@ LensDistortion barrel() {
   return d;
 }
 
+// With every effect at its "off" value the renderer takes the plain path: the
+// frames equal those of a scene that never mentions the effects.
+TEST(Effects, OffMeansTheRendererWithoutEffects) {
+  SceneDescription plain = still_scene(12.0, 20.0, {0.5, -0.5});
+  plain.trajectory.start_altitude_m = 14.0;
+  plain.render.samples_per_pixel = 4;
+  plain.drone_shadow = false;
+  SceneDescription off = plain;
+  off.wind.mean_mps = 0.0;
+  off.wind.gust_mps = 0.0;
+  off.exposure.shutter_s = 0.0;
+  off.exposure.rolling_shutter_s = 0.0;
+  off.sensor.noise = false;
+  off.atmosphere.fog_visibility_m = 0.0;
+  off.camera.distortion = LensDistortion{};
+  const RayScene a(plain), b(off);
+  const FrameRenderer ra(a), rb(b);
+  EXPECT_TRUE(ra.render(3).rgb == rb.render(3).rgb);
+  // And each effect, switched on alone, changes the frame.
+  for (int effect = 0; effect < 5; ++effect) {
+    SceneDescription on = off;
+    if (effect == 0) on.wind = WindSpec{5.0, 0.0, -1.0, 0.95};  // gusts from the mean wind
+    if (effect == 1) on.exposure.shutter_s = 0.02;
+    if (effect == 2) on.sensor.noise = true;
+    if (effect == 3) on.atmosphere.fog_visibility_m = 500.0;
+    if (effect == 4) on.camera.distortion = barrel();
+    const RayScene c(on);
+    const FrameRenderer rc(c);
+    EXPECT_FALSE(ra.render(3).rgb == rc.render(3).rgb) << "effect " << effect;
+  }
+}
+
 TEST(LensDistortion, UndistortInvertsDistort) {
   const LensDistortion d = barrel();
   for (double x : {-0.9, -0.3, 0.0, 0.45, 0.93})
