@@ -197,6 +197,17 @@ void FrameRenderer::render(int frame, LinearImage& image) const {
                                       std::min(image.width, (tx + 1) * tile),
                                       std::min(image.height, (ty + 1) * tile), image);
                     });
+  if (d.exposure.vignetting > 0.0) {
+    // Natural vignetting: the image plane receives cos^4 of the field angle.
+    const double f2 = cam.focal_px() * cam.focal_px(), strength = d.exposure.vignetting;
+    tbb::parallel_for(0, image.height, [&](int y) {
+      for (int x = 0; x < image.width; ++x) {
+        const double r2 = (std::pow(x - d.camera.cx(), 2) + std::pow(y - d.camera.cy(), 2)) / f2;
+        const float factor = float(1.0 - strength * (1.0 - 1.0 / ((1.0 + r2) * (1.0 + r2))));
+        for (int c = 0; c < 3; ++c) image.at(x, y, c) *= factor;
+      }
+    });
+  }
   if (d.sensor.noise) add_sensor_noise(frame, exposure_now.iso, image);
 }
 

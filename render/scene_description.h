@@ -59,6 +59,7 @@ struct ExposureSpec {
   double max_shutter_s = 1.0 / 30;  // auto: the longest shutter before raising ISO (video: 1/fps)
   double ae_time_constant_s = 0.3;  // auto: metering lag
   double ae_initial_error_ev = 0.7; // auto: how far off the metering starts
+  double vignetting = 0.0;          // share of the natural cos^4 falloff applied (0: none, 1: full)
 };
 
 struct MarkerPlacement {

@@ -529,6 +529,7 @@ render::SceneDescription parse(const YAML::Node& root, const std::string& file, 
     d.exposure.max_shutter_s = s.number("max_shutter_s", 1.0 / 30.0, 1.0 / 8000.0, 8.0);
     d.exposure.ae_time_constant_s = s.number("ae_time_constant_s", 0.3, 0.001, 10.0);
     d.exposure.ae_initial_error_ev = s.number("ae_initial_error_ev", 0.7, -5.0, 5.0);
+    d.exposure.vignetting = s.number("vignetting", 0.0, 0.0, 1.0);
     s.reject_unused();
   }
   {

@@ -56,6 +56,19 @@ TEST(Effects, OffMeansTheRendererWithoutEffects) {
   }
 }
 
+TEST(Vignetting, FollowsTheCosineFourthLaw) {
+  SceneDescription scene = still_scene(10.0);
+  scene.marker.enabled = false;
+  scene.render.samples_per_pixel = 1;
+  const LinearImage flat = render_still(scene);
+  scene.exposure.vignetting = 1.0;
+  const LinearImage dim = render_still(scene);
+  const double f = scene.camera.focal_px();
+  const double r2 = (std::pow(0 - scene.camera.cx(), 2) + std::pow(0 - scene.camera.cy(), 2)) / (f * f);
+  EXPECT_NEAR(dim.luma(0, 0) / flat.luma(0, 0), 1.0 / ((1 + r2) * (1 + r2)), 1e-3);
+  EXPECT_NEAR(dim.luma(640, 360) / flat.luma(640, 360), 1.0, 1e-4);
+}
+
 TEST(LensDistortion, UndistortInvertsDistort) {
   const LensDistortion d = barrel();
   for (double x : {-0.9, -0.3, 0.0, 0.45, 0.93})
