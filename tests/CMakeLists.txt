@@ -24,6 +24,8 @@ ldy_test(test_render
 ldy_test(test_scenes scenes/scene_loader_test.cpp)
 ldy_test(test_tools tools/render_command_test.cpp tools/dataset_command_test.cpp)
 target_compile_definitions(test_tools PRIVATE LDY_BINARY="$<TARGET_FILE:ldy>")
+target_link_libraries(test_tools PRIVATE ${OpenCV_LIBS})
+target_include_directories(test_tools SYSTEM PRIVATE ${OpenCV_INCLUDE_DIRS})
 add_dependencies(test_tools ldy)
 
 # GCC 12 warns inside its own AVX-512 headers when Eigen's QR is inlined with -march=native.

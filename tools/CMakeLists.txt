@@ -7,7 +7,8 @@ add_library(ldy_commands render_command.cpp dataset_command.cpp)
 target_compile_definitions(ldy_commands PRIVATE LDY_VERSION="${PROJECT_VERSION}")
 target_include_directories(ldy_commands PUBLIC ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/generated)
 target_link_libraries(ldy_commands PUBLIC ldy_scenes ldy_render ldy_annotations
-                      PRIVATE TBB::tbb spdlog::spdlog OpenImageIO::OpenImageIO)
+                      PRIVATE TBB::tbb spdlog::spdlog OpenImageIO::OpenImageIO ${OpenCV_LIBS})
+target_include_directories(ldy_commands SYSTEM PRIVATE ${OpenCV_INCLUDE_DIRS})
 
 add_executable(ldy main.cpp)
 target_compile_definitions(ldy PRIVATE LDY_VERSION="${PROJECT_VERSION}")

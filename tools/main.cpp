@@ -31,6 +31,7 @@ int main(int argc, char** argv) {
   render_cmd->add_option("--threads", render.threads, "Worker threads (0: all cores)")
       ->check(CLI::NonNegativeNumber);
   render_cmd->add_flag("--overwrite", render.overwrite, "Render into a non-empty folder");
+  render_cmd->add_option("--video", render.video_path, "Also write the frames as an MP4 video (OpenCV)");
   render_cmd->add_flag("--quiet", render.quiet, "No progress lines");
 
   ldy::tools::GenerateOptions generate;

@@ -7,6 +7,9 @@
 #include <memory>
 #include <vector>
 
+#include <opencv2/core.hpp>
+#include <opencv2/imgproc.hpp>
+#include <opencv2/videoio.hpp>
 #include <spdlog/spdlog.h>
 #include <tbb/global_control.h>
 #include <tbb/task_arena.h>
@@ -76,6 +79,7 @@ int run_render(const RenderOptions& options) {
   tbb::global_control parallelism(tbb::global_control::max_allowed_parallelism, size_t(threads));
   tbb::task_arena arena(threads);
 
+  std::string video_tmp;  // removed on failure, like the output folder
   try {
     std::error_code ec;
     fs::create_directories(out, ec);
@@ -88,6 +92,16 @@ int run_render(const RenderOptions& options) {
     records.reserve(frames.size());
     std::future<void> pending_write;
     render::LinearImage image;  // reused frame to frame
+    // The video goes to a temporary name and is renamed when complete.
+    std::unique_ptr<cv::VideoWriter> video;
+    if (!options.video_path.empty()) {
+      const fs::path target(options.video_path);
+      video_tmp = (target.parent_path() / ("." + target.filename().string() + ".tmp.mp4")).string();
+      video = std::make_unique<cv::VideoWriter>(video_tmp, cv::VideoWriter::fourcc('m', 'p', '4', 'v'),
+                                                scene.trajectory.fps / options.stride,
+                                                cv::Size(scene.camera.width, scene.camera.height));
+      if (!video->isOpened()) throw std::runtime_error(options.video_path + ": cannot open an MP4 writer");
+    }
     const auto start = std::chrono::steady_clock::now();
     for (size_t i = 0; i < frames.size(); ++i) {
       const int frame = frames[i];
@@ -103,8 +117,14 @@ int run_render(const RenderOptions& options) {
       if (pending_write.valid()) pending_write.get();
       const std::string path = (out / name).string();
       const int width = image.width, height = image.height, quality = scene.output.jpeg_quality;
-      pending_write = std::async(std::launch::async, [path, pixels, width, height, quality] {
+      cv::VideoWriter* video_writer = video.get();
+      pending_write = std::async(std::launch::async, [path, pixels, width, height, quality, video_writer] {
         render::write_image_rgb8(path, width, height, *pixels, quality);
+        if (video_writer) {
+          cv::Mat rgb(height, width, CV_8UC3, pixels->data()), bgr;
+          cv::cvtColor(rgb, bgr, cv::COLOR_RGB2BGR);
+          video_writer->write(bgr);
+        }
       });
       if (!options.quiet && (i + 1 == frames.size() || (i + 1) % 30 == 0)) {
         const double elapsed =
@@ -114,12 +134,15 @@ int run_render(const RenderOptions& options) {
     }
     if (pending_write.valid()) pending_write.get();
     annotations::write_records((out / "groundtruth.jsonl").string(), records);
+    if (video) {
+      video->release();
+      fs::rename(video_tmp, options.video_path);
+    }
   } catch (const std::exception& e) {
     std::fprintf(stderr, "ldy render: %s\n", e.what());
-    if (created) {
-      std::error_code ignored;
-      fs::remove_all(out, ignored);
-    }
+    std::error_code ignored;
+    if (created) fs::remove_all(out, ignored);
+    if (!video_tmp.empty()) fs::remove(video_tmp, ignored);
     return 1;
   }
   return 0;

@@ -17,6 +17,7 @@ struct RenderOptions {
   std::optional<uint64_t> seed;     // overrides the scene's seed
   int threads = 0;                  // 0: all cores
   bool overwrite = false;           // allow a non-empty output folder
+  std::string video_path;           // also write the frames as an MP4 (OpenCV VideoWriter)
   bool quiet = false;
 };
 

@@ -5,6 +5,7 @@
 #include <sstream>
 
 #include <gtest/gtest.h>
+#include <opencv2/videoio.hpp>
 
 #include "annotations/frame_record.h"
 
@@ -90,6 +91,27 @@ TEST(RenderCommand, OutputIsBitIdenticalAcrossRunsAndThreadCounts) {
   }
   ASSERT_FALSE(png[0].empty());
   EXPECT_EQ(png[0], png[1]);
+}
+
+TEST(RenderCommand, WritesAnMp4TheCameraWay) {
+  RenderOptions o;
+  o.scene_path = write_scene("video", kSmallScene);
+  o.out_dir = fresh("render_video").string();
+  o.video_path = (fs::temp_directory_path() / "ldy_test_render.mp4").string();
+  fs::remove(o.video_path);
+  o.frames = 5;
+  o.quiet = true;
+  ASSERT_EQ(run_render(o), 0);
+  cv::VideoCapture capture(o.video_path);
+  ASSERT_TRUE(capture.isOpened());
+  int frames = 0;
+  cv::Mat frame;
+  while (capture.read(frame)) {
+    EXPECT_EQ(frame.cols, 256);
+    EXPECT_EQ(frame.rows, 144);
+    ++frames;
+  }
+  EXPECT_EQ(frames, 5);
 }
 
 TEST(RenderCommand, BadSceneWritesNothing) {
