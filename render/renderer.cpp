@@ -335,6 +335,10 @@ void FrameRenderer::render_tile(int frame, const PinholeCamera& cam, const Frame
   const unsigned decals_geom = scene_.decals_geometry();
   const float inf = std::numeric_limits<float>::infinity();
   const bool distorted = d.camera.distortion.enabled();
+  // The exposure's timing relative to the first knot, in float for the lanes.
+  const float time_offset = float(motion.mid - motion.t0), shutter = float(motion.shutter);
+  const float readout_s = float(motion.readout), inv_span = float(1.0 / std::max(motion.span, 1e-12));
+  const float inv_rows = height > 1 ? 1.0f / float(height - 1) : 0.0f;
   const bool drone_shadow = shadows && d.drone_shadow;
   float drone_min[3], drone_max[3];
   for (int c = 0; c < 3; ++c) {
@@ -409,29 +413,45 @@ void FrameRenderer::render_tile(int frame, const PinholeCamera& cam, const Frame
         }
         if (motion.active) {
           // Each sample at its own time in the exposure (and, with a rolling
-          // shutter, its row's readout time): its own camera pose.
-          for (int k = 0; k < kPacket; ++k) {
-            const int x = px + (k & 3), y = py + (k >> 2);
-            const uint32_t pixel = uint32_t(y) * uint32_t(width) + uint32_t(x);
-            const double tau = philox_uniform4(d.seed, RandomStream::kShutterTime, uint32_t(frame), pixel, uint32_t(s))[0];
-            const double row = height > 1 ? double(sample_v[k]) / (height - 1) - 0.5 : 0.0;
-            const double time = motion.mid + motion.shutter * (tau - 0.5) + motion.readout * row;
-            const double a = std::clamp((time - motion.t0) / std::max(motion.span, 1e-12), 0.0, 1.0) *
-                             (MotionTable::kKnots - 1);
-            const int j = std::min(int(a), MotionTable::kKnots - 2);
-            const float f = float(a - j);
-            float pose[12];
-            for (int i = 0; i < 12; ++i) pose[i] = motion.knots[j][i] + f * (motion.knots[j + 1][i] - motion.knots[j][i]);
-            float nx = (sample_u[k] - cx) * inv_f, ny = (sample_v[k] - cy) * inv_f;
-            if (distorted) {
+          // shutter, its row's readout time): its own camera pose, from the
+          // knots. Written as lane loops so that they vectorise.
+          float nx[kPacket], ny[kPacket], knot_f[kPacket];
+          int knot_j[kPacket];
+          if (distorted) {
+            for (int k = 0; k < kPacket; ++k) {
               const Eigen::Vector2f n = undistorted(sample_u[k], sample_v[k]);
-              nx = n.x();
-              ny = n.y();
+              nx[k] = n.x();
+              ny[k] = n.y();
             }
+          } else {
+            for (int k = 0; k < kPacket; ++k) {
+              nx[k] = (sample_u[k] - cx) * inv_f;
+              ny[k] = (sample_v[k] - cy) * inv_f;
+            }
+          }
+#pragma GCC ivdep
+          for (int k = 0; k < kPacket; ++k) {
+            const uint32_t pixel = uint32_t(py + (k >> 2)) * uint32_t(width) + uint32_t(px + (k & 3));
+            const uint32_t w = philox_words(d.seed, RandomStream::kShutterTime, uint32_t(frame), pixel, uint32_t(s))[0];
+            const float tau = float(w >> 8) * (1.0f / 16777216.0f);
+            const float row = sample_v[k] * inv_rows - 0.5f;
+            const float a = std::clamp((time_offset + shutter * (tau - 0.5f) + readout_s * row) * inv_span, 0.0f, 1.0f) *
+                            float(MotionTable::kKnots - 1);
+            knot_j[k] = std::min(int(a), MotionTable::kKnots - 2);
+            knot_f[k] = a - float(knot_j[k]);
+          }
+#pragma GCC ivdep
+          for (int k = 0; k < kPacket; ++k) {
+            const float* p = motion.knots[knot_j[k]];
+            const float* q = motion.knots[knot_j[k] + 1];
+            const float f = knot_f[k];
             for (int c = 0; c < 3; ++c) {
-              ray_org[c][k] = pose[c];
-              ray_dir[c][k] = pose[3 + c] * nx + pose[6 + c] * ny + pose[9 + c];
+              ray_org[c][k] = p[c] + f * (q[c] - p[c]);
+              ray_dir[c][k] = (p[3 + c] + f * (q[3 + c] - p[3 + c])) * nx[k] +
+                              (p[6 + c] + f * (q[6 + c] - p[6 + c])) * ny[k] + (p[9 + c] + f * (q[9 + c] - p[9 + c]));
             }
+          }
+          for (int k = 0; k < kPacket; ++k) {
             primary.ray.org_x[k] = ray_org[0][k];
             primary.ray.org_y[k] = ray_org[1][k];
             primary.ray.org_z[k] = ray_org[2][k];
