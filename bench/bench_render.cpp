@@ -73,12 +73,15 @@ BENCHMARK(BM_RenderAndWriteFrame)->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond)
 
 // The whole `ldy render` command on the default scene: render, ground truth,
 // sRGB, encode and atomic write (pipelined), every 4th frame of the descent.
-void BM_RenderCommand(benchmark::State& state) {
-  const auto dir = std::filesystem::temp_directory_path() / "ldy_bench_command";
+// Runs `ldy render --stride 4 --threads 2` on a scene (empty: the built-in
+// default) into a scratch folder, counting frames per second.
+void time_render_command(benchmark::State& state, const std::string& scene_path, const std::string& name) {
+  const auto dir = std::filesystem::temp_directory_path() / name;
   int64_t frames = 0;
   for (auto _ : state) {
     std::filesystem::remove_all(dir);
     tools::RenderOptions options;
+    options.scene_path = scene_path;
     options.out_dir = dir.string();
     options.stride = 4;
     options.threads = 2;
@@ -89,6 +92,8 @@ void BM_RenderCommand(benchmark::State& state) {
   std::filesystem::remove_all(dir);
   state.counters["frames/s"] = benchmark::Counter(double(frames), benchmark::Counter::kIsRate);
 }
+
+void BM_RenderCommand(benchmark::State& state) { time_render_command(state, "", "ldy_bench_command"); }
 BENCHMARK(BM_RenderCommand)->Unit(benchmark::kMillisecond)->UseRealTime()->Iterations(1);
 
 // The same command with every camera effect on (the camera-effects issue):
@@ -96,7 +101,6 @@ BENCHMARK(BM_RenderCommand)->Unit(benchmark::kMillisecond)->UseRealTime()->Itera
 // rolling shutter, wind jitter, auto exposure, sensor noise, fog, lens
 // distortion, distractors and the drone's shadow.
 void BM_RenderCommandAllEffects(benchmark::State& state) {
-  const auto dir = std::filesystem::temp_directory_path() / "ldy_bench_effects";
   const auto scene_path = std::filesystem::temp_directory_path() / "ldy_bench_effects.yaml";
   // The default scene plus the effects; the lens goes into its camera section.
   std::string text = tools::builtin_default_scene();
@@ -109,20 +113,7 @@ atmosphere: {fog_visibility_m: 800}
 distractors: {discs: 2, rings: 1, decoys: 1, poles: 2, paint_lines: 1, area_radius_m: 10}
 )";
   std::ofstream(scene_path) << text;
-  int64_t frames = 0;
-  for (auto _ : state) {
-    std::filesystem::remove_all(dir);
-    tools::RenderOptions options;
-    options.scene_path = scene_path.string();
-    options.out_dir = dir.string();
-    options.stride = 4;
-    options.threads = 2;
-    options.quiet = true;
-    if (tools::run_render(options) != 0) state.SkipWithError("ldy render failed");
-    frames += (default_scene().trajectory.frame_count() + 3) / 4;
-  }
-  std::filesystem::remove_all(dir);
-  state.counters["frames/s"] = benchmark::Counter(double(frames), benchmark::Counter::kIsRate);
+  time_render_command(state, scene_path.string(), "ldy_bench_effects");
 }
 BENCHMARK(BM_RenderCommandAllEffects)->Unit(benchmark::kMillisecond)->UseRealTime()->Iterations(1);
 

@@ -5,6 +5,8 @@
 
 #include <gtest/gtest.h>
 
+#include "tests/test_files.h"
+
 #include "annotations/atomic_file.h"
 
 namespace ldy::annotations {
@@ -12,12 +14,7 @@ namespace {
 
 namespace fs = std::filesystem;
 
-fs::path temp_dir(const std::string& name) {
-  const fs::path dir = fs::temp_directory_path() / ("ldy_test_" + name);
-  fs::remove_all(dir);
-  fs::create_directories(dir);
-  return dir;
-}
+using testing::fresh_dir;
 
 TEST(FrameRecord, RoundTripsThroughJsonLines) {
   FrameRecord a;
@@ -31,7 +28,7 @@ TEST(FrameRecord, RoundTripsThroughJsonLines) {
   a.altitude_m = 12.5;
   FrameRecord b;
   b.image = "frame_00002.png";  // a negative: no centre, no box
-  const fs::path path = temp_dir("records") / "gt.jsonl";
+  const fs::path path = fresh_dir("records") / "gt.jsonl";
   write_records(path.string(), {a, b});
   const auto back = read_records(path.string());
   ASSERT_EQ(back.size(), 2u);
@@ -46,7 +43,7 @@ TEST(FrameRecord, RoundTripsThroughJsonLines) {
 }
 
 TEST(FrameRecord, BrokenLineNamesFileLineAndField) {
-  const fs::path path = temp_dir("broken") / "gt.jsonl";
+  const fs::path path = fresh_dir("broken") / "gt.jsonl";
   std::ofstream(path) << "{\"image\": \"a.png\"}\n\n{\"image\": \"b.png\", \"center_px\": [1]}\n";
   try {
     read_records(path.string());
@@ -63,7 +60,7 @@ TEST(FrameRecord, BrokenLineNamesFileLineAndField) {
 }
 
 TEST(AtomicFile, FailedWriteLeavesNothing) {
-  const fs::path dir = temp_dir("atomic");
+  const fs::path dir = fresh_dir("atomic");
   const fs::path target = dir / "out.txt";
   EXPECT_THROW(write_atomically(target.string(),
                                 [](const std::string& tmp) {

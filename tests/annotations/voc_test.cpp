@@ -9,17 +9,14 @@
 
 #include <gtest/gtest.h>
 
+#include "tests/test_files.h"
+
 namespace ldy::annotations {
 namespace {
 
 namespace fs = std::filesystem;
 
-fs::path temp_dir(const std::string& name) {
-  const fs::path dir = fs::temp_directory_path() / ("ldy_test_" + name);
-  fs::remove_all(dir);
-  fs::create_directories(dir);
-  return dir;
-}
+using testing::fresh_dir;
 
 std::string run(const std::string& command) {
   std::array<char, 512> buffer;
@@ -48,7 +45,7 @@ VocAnnotation sample() {
 }
 
 TEST(Voc, RoundTripsThroughPugixml) {
-  const fs::path path = temp_dir("voc") / "a.xml";
+  const fs::path path = fresh_dir("voc") / "a.xml";
   const VocAnnotation a = sample();
   write_voc(path.string(), a);
   const VocAnnotation b = read_voc(path.string());
@@ -68,7 +65,7 @@ TEST(Voc, RoundTripsThroughPugixml) {
 // An independent reader, written the way torchvision's VOCDetection reads VOC
 // (Python's xml.etree), must see the same boxes.
 TEST(Voc, IndependentPythonReaderSeesTheSameBoxes) {
-  const fs::path path = temp_dir("voc_python") / "a.xml";
+  const fs::path path = fresh_dir("voc_python") / "a.xml";
   write_voc(path.string(), sample());
   const std::string out =
       run("python3 " + std::string(LDY_SOURCE_DIR) + "/tests/annotations/read_voc.py " + path.string());
@@ -127,7 +124,7 @@ TEST(Voc, NegativesTruncationAndDifficult) {
 }
 
 TEST(Voc, BadFilesNameFileLineAndField) {
-  const fs::path dir = temp_dir("voc_bad");
+  const fs::path dir = fresh_dir("voc_bad");
   auto error_of = [&](const std::string& text) {
     const fs::path p = dir / "bad.xml";
     std::ofstream(p) << text;

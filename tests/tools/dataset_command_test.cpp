@@ -12,27 +12,15 @@
 
 #include "annotations/frame_record.h"
 #include "annotations/voc.h"
+#include "tests/test_files.h"
 
 namespace ldy::tools {
 namespace {
 
 namespace fs = std::filesystem;
 
-// ctest runs tests in parallel processes: paths carry the process id.
-std::string unique(const std::string& name) { return "ldy_test_ds_" + std::to_string(::getpid()) + "_" + name; }
-
-fs::path fresh(const std::string& name) {
-  const fs::path p = fs::temp_directory_path() / unique(name);
-  fs::remove_all(p);
-  return p;
-}
-
-std::string slurp(const fs::path& p) {
-  std::ifstream in(p, std::ios::binary);
-  std::stringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
+fs::path fresh(const std::string& name) { return testing::fresh_path("ds_" + name); }
+using testing::slurp;
 
 // Every file under a folder, by relative path, with its bytes.
 std::map<std::string, std::string> tree(const fs::path& root) {
@@ -43,7 +31,7 @@ std::map<std::string, std::string> tree(const fs::path& root) {
 }
 
 std::string tiny_scene() {
-  const fs::path p = fs::temp_directory_path() / (unique("tiny") + ".yaml");
+  const fs::path p = fresh("tiny.yaml");
   std::ofstream(p) << R"(camera: {width: 128, height: 80}
 trajectory:
   start_altitude_m: 14
@@ -173,7 +161,7 @@ TEST(Generate, ResumesAfterAKillWithoutDuplicatesOrTruncatedFiles) {
 TEST(Generate, RefusesBadInputAndWritesNothing) {
   const fs::path out = fresh("bad");
   GenerateOptions o = options(out.string());
-  const fs::path bad = fs::temp_directory_path() / (unique("bad") + ".yaml");
+  const fs::path bad = fresh("bad.yaml");
   std::ofstream(bad) << "camera: {widht: 3}\n";
   o.scene_path = bad.string();
   EXPECT_EQ(run_generate(o), 2);

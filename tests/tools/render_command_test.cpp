@@ -8,30 +8,22 @@
 #include <opencv2/videoio.hpp>
 
 #include "annotations/frame_record.h"
+#include "tests/test_files.h"
 
 namespace ldy::tools {
 namespace {
 
 namespace fs = std::filesystem;
 
-fs::path fresh(const std::string& name) {
-  const fs::path p = fs::temp_directory_path() / ("ldy_test_" + name);
-  fs::remove_all(p);
-  return p;
-}
+fs::path fresh(const std::string& name) { return testing::fresh_path(name); }
+using testing::slurp;
 
 std::string write_scene(const std::string& name, const std::string& yaml) {
-  const fs::path p = fs::temp_directory_path() / ("ldy_test_" + name + ".yaml");
+  const fs::path p = testing::fresh_path(name + ".yaml");
   std::ofstream(p) << yaml;
   return p.string();
 }
 
-std::string slurp(const fs::path& p) {
-  std::ifstream in(p, std::ios::binary);
-  std::stringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
 
 const char* kSmallScene = R"(
 camera: {width: 256, height: 144}
