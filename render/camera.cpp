@@ -50,15 +50,6 @@ std::optional<FovAxis> parse_fov_axis(const std::string& name) {
   return std::nullopt;
 }
 
-const char* fov_axis_name(FovAxis axis) {
-  switch (axis) {
-    case FovAxis::kDiagonal: return "diagonal";
-    case FovAxis::kHorizontal: return "horizontal";
-    case FovAxis::kVertical: return "vertical";
-  }
-  return "diagonal";
-}
-
 Eigen::Matrix3d nadir_world_from_cam(double yaw_deg, double pitch_deg, double roll_deg) {
   const double yaw = yaw_deg * kDegToRad;
   Eigen::Matrix3d nadir;
@@ -76,10 +67,7 @@ Eigen::Matrix3d nadir_world_from_cam(double yaw_deg, double pitch_deg, double ro
 }
 
 PinholeCamera::PinholeCamera(const CameraIntrinsics& intrinsics, const CameraPose& pose)
-    : intrinsics_(intrinsics), pose_(pose), focal_px_(intrinsics.focal_px()) {
-  du_world_ = pose_.world_from_cam.col(0) / focal_px_;
-  dv_world_ = pose_.world_from_cam.col(1) / focal_px_;
-}
+    : intrinsics_(intrinsics), pose_(pose), focal_px_(intrinsics.focal_px()) {}
 
 Eigen::Vector3d PinholeCamera::to_camera(const Eigen::Vector3d& point_world) const {
   return pose_.world_from_cam.transpose() * (point_world - pose_.position_world);

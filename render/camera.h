@@ -39,7 +39,6 @@ struct CameraIntrinsics {
 };
 
 std::optional<FovAxis> parse_fov_axis(const std::string& name);
-const char* fov_axis_name(FovAxis axis);
 
 // Camera pose: world frame x east, y north, z up; camera frame as OpenCV
 // (x right, y down, z along the optical axis).
@@ -76,16 +75,11 @@ class PinholeCamera {
   // undoing the lens distortion: its camera-frame z component is 1, so a ray
   // parameter t is depth along the axis.
   Eigen::Vector3d ray_direction(double u, double v) const;
-  // d(ray_direction)/du and /dv of the undistorted pinhole, for ray
-  // differentials (texture footprints; distortion changes them by a few %).
-  Eigen::Vector3d ray_direction_du() const { return du_world_; }
-  Eigen::Vector3d ray_direction_dv() const { return dv_world_; }
 
  private:
   CameraIntrinsics intrinsics_;
   CameraPose pose_;
   double focal_px_;
-  Eigen::Vector3d du_world_, dv_world_;
 };
 
 }  // namespace ldy::render

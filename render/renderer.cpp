@@ -233,7 +233,7 @@ int knuth_poisson(double mean, uint64_t seed, uint32_t frame, uint32_t pixel, ui
 
 void FrameRenderer::add_sensor_noise(int frame, double iso, LinearImage& image) const {
   const SensorSpec& sensor = scene_.description().sensor;
-  const double per_unit = sensor.full_well_e * 100.0 / iso;
+  const double per_unit = sensor.electrons_per_unit(iso);
   const uint64_t seed = scene_.description().seed;
   const double read_variance = sensor.read_noise_e * sensor.read_noise_e;
   // Per pixel one Philox draw gives four Gaussians (two Box-Muller pairs), one

@@ -60,7 +60,6 @@ class FrameRenderer {
   const SkyLight& sky() const { return sky_; }
   // Shutter, ISO and the per-channel factor from radiance to linear value.
   FrameExposure exposure(int frame) const;
-  const WindModel& wind() const { return wind_; }
 
  private:
   void render_tile(int frame, const PinholeCamera& camera, const FrameExposure& exposure,

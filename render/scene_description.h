@@ -130,7 +130,8 @@ struct SensorSpec {
   double iso = 100.0;           // 100 .. 3200 on the Phantom 4
   double full_well_e = 4500.0;  // electrons at saturation, ISO 100 (1.55 um pixels)
   double read_noise_e = 3.0;    // electrons, RMS
-  double electrons_per_unit() const { return full_well_e * 100.0 / iso; }
+  // Electrons that fill a linear value of 1 at an ISO.
+  double electrons_per_unit(double at_iso) const { return full_well_e * 100.0 / at_iso; }
 };
 
 enum class WhiteBalance { kAuto, kDaylight };

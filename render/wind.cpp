@@ -9,16 +9,16 @@ namespace ldy::render {
 
 WindModel::WindModel(const WindSpec& spec, uint64_t seed, double duration_s, double altitude_m) {
   const double mean = spec.mean_mps;
-  gust_rms_ = spec.gust_mps >= 0.0 ? spec.gust_mps : (mean > 0.0 ? 0.15 * mean + 0.1 : 0.0);
-  if (mean <= 0.0 && gust_rms_ <= 0.0) return;
+  const double gust_rms = spec.gust_mps >= 0.0 ? spec.gust_mps : (mean > 0.0 ? 0.15 * mean + 0.1 : 0.0);
+  if (mean <= 0.0 && gust_rms <= 0.0) return;
   // Dryden scale lengths at low altitude (h in feet): L_u = L_v = h / (0.177 + 0.000823 h)^1.2.
   const double h_ft = std::max(altitude_m, 1.0) / 0.3048;
   const double scale_m = 0.3048 * h_ft / std::pow(0.177 + 0.000823 * h_ft, 1.2);
   const double airspeed = std::max(mean, 1.0);
   // Exact discretisation of the first-order Dryden filter: a stationary
-  // process of RMS gust_rms_ with correlation time L / V.
+  // process of RMS gust_rms with correlation time L / V.
   const double a = std::exp(-airspeed * kStep / scale_m);
-  const double b = gust_rms_ * std::sqrt(1.0 - a * a);
+  const double b = gust_rms * std::sqrt(1.0 - a * a);
   const double dir = spec.direction_deg * M_PI / 180.0;
   const Eigen::Vector2d along(std::cos(dir), std::sin(dir)), across(-std::sin(dir), std::cos(dir));
   // The drone holds position: a damped spring (omega, zeta) against the push
@@ -52,7 +52,7 @@ WindModel::WindModel(const WindSpec& spec, uint64_t seed, double duration_s, dou
     const double deg = 180.0 / M_PI;
     j.roll_deg = tilt_share * std::atan(accel.x() / kGravity) * deg;
     j.pitch_deg = tilt_share * std::atan(accel.y() / kGravity) * deg;
-    j.yaw_deg = tilt_share * 4.0 * (gust_rms_ / std::max(airspeed, 1.0)) * yaw_gust;
+    j.yaw_deg = tilt_share * 4.0 * (gust_rms / std::max(airspeed, 1.0)) * yaw_gust;
     samples_.push_back(j);
   }
 }

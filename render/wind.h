@@ -22,12 +22,10 @@ class WindModel {
   WindModel(const WindSpec& spec, uint64_t seed, double duration_s, double altitude_m);
   CameraJitter at(double time_s) const;  // linear between 100 Hz samples
   bool active() const { return !samples_.empty(); }
-  double gust_rms_mps() const { return gust_rms_; }
 
  private:
   static constexpr double kStep = 0.01;  // seconds
   double start_s_ = 0.0;
-  double gust_rms_ = 0.0;
   std::vector<CameraJitter> samples_;
 };
 

@@ -209,7 +209,7 @@ TEST(SensorNoise, VarianceFollowsThePoissonGaussianModelAtTwoIsos) {
         sum2 += value * value;
       }
     const double mean = sum / n, variance = sum2 / n - mean * mean;
-    const double e = scene.sensor.electrons_per_unit();
+    const double e = scene.sensor.electrons_per_unit(scene.sensor.iso);
     const double expected = v / e + std::pow(scene.sensor.read_noise_e / e, 2);
     EXPECT_NEAR(mean, v, 3.0 * std::sqrt(expected / n) + 1e-4) << "ISO " << iso;
     EXPECT_NEAR(variance / expected, 1.0, 0.03) << "ISO " << iso;
