@@ -22,6 +22,8 @@ enum class RandomStream : uint32_t {
   kSensorNoise = 8,
   kWind = 9,
   kShutterTime = 10,
+  kTrainingSample = 11,   // training crops and augmentation (training/)
+  kTrainingOrder = 12,    // which image a training sample uses
 };
 
 // Four raw 32-bit words for the counter (a, b, c) under (seed, stream).

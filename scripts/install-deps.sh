@@ -10,6 +10,8 @@ packages=(
   libeigen3-dev libtbb-dev libyaml-cpp-dev nlohmann-json3-dev libpugixml-dev
   libcli11-dev libspdlog-dev librandom123-dev
   libgtest-dev libgmock-dev libbenchmark-dev
+  libtorch-dev libonnx-dev libprotobuf-dev protobuf-compiler
+  libapriltag-dev
   python3
 )
 

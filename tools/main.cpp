@@ -5,6 +5,7 @@
 
 #include "tools/dataset_command.h"
 #include "tools/render_command.h"
+#include "tools/train_command.h"
 
 int main(int argc, char** argv) {
   CLI::App app{"ldy: synthetic drone-landing data and the lightDenseYOLO marker tracker"};
@@ -79,6 +80,69 @@ int main(int argc, char** argv) {
       ->check(CLI::IsMember({"yolo", "coco"}));
   convert_cmd->add_option("--out", convert_out, "Output folder")->required();
 
+  ldy::training::TrainOptions train;
+  auto add_data_options = [&](CLI::App* cmd) {
+    cmd->add_option("--data", train.data_dir, "VOC-layout dataset (ldy generate's, or any with class 'marker')")
+        ->required()
+        ->check(CLI::ExistingDirectory);
+    cmd->add_option("--split", train.train_split, "Training split list (ImageSets/Main/NAME.txt)")->capture_default_str();
+    cmd->add_option("--curriculum", train.curriculum,
+                    "Phases SIZES@SHARE[/FRAME_SHARE] separated by ';' (docs/training.md)")
+        ->capture_default_str();
+    cmd->add_option("--images", train.images, "Training images over the whole run")->capture_default_str();
+    cmd->add_option("--batch", train.batch, "Images per step")->capture_default_str();
+    cmd->add_option("--seed", train.seed, "Seed of the weights and of every sample")->capture_default_str();
+  };
+  CLI::App* train_cmd = app.add_subcommand(
+      "train", "Train lightDenseYOLO (libtorch, CPU) with checkpoints, --resume and --time-budget");
+  add_data_options(train_cmd);
+  train_cmd->add_option("--out", train.out_dir, "Run folder: checkpoint.pt, state.json, log.jsonl")->required();
+  train_cmd->add_option("--val-split", train.val_split, "Validation split list")->capture_default_str();
+  train_cmd->add_flag("--resume", train.resume, "Continue the run in --out (same options)");
+  train_cmd->add_option("--time-budget", train.time_budget_s, "Stop with a checkpoint after this many seconds (0: none)")
+      ->capture_default_str();
+  train_cmd->add_option("--checkpoint-interval", train.checkpoint_interval_s, "Seconds between checkpoints")
+      ->capture_default_str();
+  train_cmd->add_option("--threads", train.threads, "libtorch threads (results are bit-identical per count)")
+      ->capture_default_str();
+  train_cmd->add_option("--epoch-images", train.epoch_images, "Images between validations")->capture_default_str();
+  train_cmd->add_option("--lr", train.learning_rate, "Base learning rate (Table 6: 0.0001)")->capture_default_str();
+  train_cmd->add_option("--momentum", train.momentum, "SGD momentum")->capture_default_str();
+  train_cmd->add_option("--decay", train.weight_decay, "Weight decay")->capture_default_str();
+  train_cmd->add_option("--burn-in", train.burn_in_steps, "Steps of Darknet burn-in")->capture_default_str();
+  train_cmd->add_option("--anchors", train.anchors, "kmeans (on the training boxes) or yolov2 (the paper's priors)")
+      ->capture_default_str()
+      ->check(CLI::IsMember({"kmeans", "yolov2"}));
+  train_cmd->add_flag("--gray", train.network.gray_input, "Gray input: the mean of R, G and B (section 4.1)");
+  train_cmd->add_option("--growth", train.network.growth, "Dense growth rate (Table 3: 32)")->capture_default_str();
+  train_cmd->add_option("--block1-layers", train.network.block1_layers, "Layers of dense block 1 (6)")
+      ->capture_default_str();
+  train_cmd->add_option("--block2-layers", train.network.block2_layers, "Layers of dense block 2 (12)")
+      ->capture_default_str();
+  train_cmd->add_option("--val-images", train.val_images, "Validation images per epoch")->capture_default_str();
+  train_cmd->add_option("--val-size", train.val_size, "Full-frame validation input size")->capture_default_str();
+  train_cmd->add_option("--val-crop-size", train.val_crop_size, "Crop validation input size")->capture_default_str();
+  train_cmd->add_flag("--quiet", train.quiet, "No progress lines");
+
+  int anchor_samples = 4000;
+  CLI::App* anchors_cmd = app.add_subcommand(
+      "anchors", "Print k-means anchors for a dataset and curriculum, beside YOLO v2's priors");
+  add_data_options(anchors_cmd);
+  anchors_cmd->add_option("--samples", anchor_samples, "Training samples whose boxes are clustered")
+      ->capture_default_str();
+
+  ldy::training::ExportOptions export_options;
+  CLI::App* export_cmd = app.add_subcommand("export", "Write a trained run as ONNX (opset 11-13) for OpenCV DNN");
+  export_cmd->add_option("--run", export_options.run_dir, "Run folder of ldy train")
+      ->required()
+      ->check(CLI::ExistingDirectory);
+  export_cmd->add_option("--out", export_options.out_path, "ONNX file to write")->required();
+  export_cmd->add_option("--opset", export_options.opset, "ONNX opset")
+      ->capture_default_str()
+      ->check(CLI::Range(11, 13));
+  export_cmd->add_option("--input-size", export_options.input_size, "Declared input size (multiple of 32)")
+      ->capture_default_str();
+
   CLI11_PARSE(app, argc, argv);
 
   if (render_cmd->parsed()) {
@@ -99,5 +163,8 @@ int main(int argc, char** argv) {
   if (merge_cmd->parsed()) return ldy::tools::run_merge(merge_out, merge_shards, merge_quiet);
   if (validate_cmd->parsed()) return ldy::tools::run_validate(validate_dir);
   if (convert_cmd->parsed()) return ldy::tools::run_convert(convert_dir, convert_format, convert_out);
+  if (train_cmd->parsed()) return ldy::tools::run_train_command(train);
+  if (anchors_cmd->parsed()) return ldy::tools::run_anchors_command(train, anchor_samples);
+  if (export_cmd->parsed()) return ldy::tools::run_export_command(export_options);
   return 0;
 }

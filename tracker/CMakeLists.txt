@@ -1,0 +1,11 @@
+add_library(ldy_tracker
+  network_spec.cpp
+  network_input.cpp
+  yolo_decode.cpp
+  onnx_metadata.cpp
+  detector.cpp
+  profile_checker.cpp
+)
+target_include_directories(ldy_tracker PUBLIC ${PROJECT_SOURCE_DIR})
+target_include_directories(ldy_tracker SYSTEM PUBLIC ${OpenCV_INCLUDE_DIRS})
+target_link_libraries(ldy_tracker PUBLIC ldy_annotations ${OpenCV_LIBS} Eigen3::Eigen)
