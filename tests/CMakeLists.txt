@@ -30,7 +30,7 @@ add_dependencies(test_tools ldy)
 
 # GCC 12 warns inside its own AVX-512 headers when Eigen's QR is inlined with -march=native.
 set_source_files_properties(render/image_measure.cpp PROPERTIES COMPILE_OPTIONS -Wno-maybe-uninitialized)
-ldy_test(test_training training/onnx_export_test.cpp)
+ldy_test(test_training training/onnx_export_test.cpp training/training_test.cpp)
 target_link_libraries(test_training PRIVATE ldy_training)
-ldy_test(test_tracker tracker/profile_checker_test.cpp render/image_measure.cpp)
+ldy_test(test_tracker tracker/profile_checker_test.cpp tracker/kalman_test.cpp tracker/inputs_test.cpp render/image_measure.cpp)
 target_link_libraries(test_tracker PRIVATE ldy_tracker)

@@ -5,6 +5,7 @@
 
 #include "tools/dataset_command.h"
 #include "tools/render_command.h"
+#include "tools/track_command.h"
 #include "tools/train_command.h"
 
 int main(int argc, char** argv) {
@@ -101,6 +102,8 @@ int main(int argc, char** argv) {
   train_cmd->add_flag("--resume", train.resume, "Continue the run in --out (same options)");
   train_cmd->add_option("--time-budget", train.time_budget_s, "Stop with a checkpoint after this many seconds (0: none)")
       ->capture_default_str();
+  train_cmd->add_option("--max-steps", train.max_steps, "Stop with a checkpoint after this many steps (0: none)")
+      ->capture_default_str();
   train_cmd->add_option("--checkpoint-interval", train.checkpoint_interval_s, "Seconds between checkpoints")
       ->capture_default_str();
   train_cmd->add_option("--threads", train.threads, "libtorch threads (results are bit-identical per count)")
@@ -110,6 +113,9 @@ int main(int argc, char** argv) {
   train_cmd->add_option("--momentum", train.momentum, "SGD momentum")->capture_default_str();
   train_cmd->add_option("--decay", train.weight_decay, "Weight decay")->capture_default_str();
   train_cmd->add_option("--burn-in", train.burn_in_steps, "Steps of Darknet burn-in")->capture_default_str();
+  train_cmd->add_option("--objectness", train.objectness, "Objectness loss: mse (Darknet, the paper) or bce")
+      ->capture_default_str()
+      ->check(CLI::IsMember({"mse", "bce"}));
   train_cmd->add_option("--anchors", train.anchors, "kmeans (on the training boxes) or yolov2 (the paper's priors)")
       ->capture_default_str()
       ->check(CLI::IsMember({"kmeans", "yolov2"}));
@@ -118,6 +124,18 @@ int main(int argc, char** argv) {
   train_cmd->add_option("--block1-layers", train.network.block1_layers, "Layers of dense block 1 (6)")
       ->capture_default_str();
   train_cmd->add_option("--block2-layers", train.network.block2_layers, "Layers of dense block 2 (12)")
+      ->capture_default_str();
+  train_cmd->add_option("--stem-channels", train.network.stem_channels, "Stem convolution width (64)")
+      ->capture_default_str();
+  train_cmd->add_option("--bottleneck-width", train.network.bottleneck_width, "Bottleneck 1x1 width (128)")
+      ->capture_default_str();
+  train_cmd->add_option("--transition-channels", train.network.transition1_channels, "Transition 1 width (128)")
+      ->capture_default_str();
+  train_cmd->add_option("--transition2-channels", train.network.transition2_channels, "Transition 2 width (256)")
+      ->capture_default_str();
+  train_cmd->add_option("--lateral-channels", train.network.lateral_channels, "Lateral bottleneck width (32)")
+      ->capture_default_str();
+  train_cmd->add_option("--head-channels", train.network.head_channels, "Inner head width (320)")
       ->capture_default_str();
   train_cmd->add_option("--val-images", train.val_images, "Validation images per epoch")->capture_default_str();
   train_cmd->add_option("--val-size", train.val_size, "Full-frame validation input size")->capture_default_str();
@@ -143,6 +161,23 @@ int main(int argc, char** argv) {
   export_cmd->add_option("--input-size", export_options.input_size, "Declared input size (multiple of 32)")
       ->capture_default_str();
 
+  ldy::tools::TrackOptions track;
+  CLI::App* track_cmd = app.add_subcommand(
+      "track", "Track the marker: lightDenseYOLO + Profile Checker + Kalman filter, JSON lines out");
+  track_cmd->add_option("--model", track.model, "lightDenseYOLO ONNX file (default: models/lightdenseyolo.onnx)");
+  track_cmd->add_option("--input", track.input, "MP4/AVI video, image folder, or folder with groundtruth.jsonl")
+      ->required();
+  track_cmd->add_option("--out", track.out, "JSON-lines results")->capture_default_str();
+  track_cmd->add_option("--overlay", track.overlay, "Overlay video (.mp4, .avi) or image folder");
+  track_cmd->add_option("--method", track.method, "ldy (Profile Checker v2), ldy-pc1, ldy-nopc")
+      ->capture_default_str()
+      ->check(CLI::IsMember({"ldy", "ldy-pc1", "ldy-nopc"}));
+  track_cmd->add_flag("--full-frame", track.full_frame,
+                      "Run the full 320x320 network on every frame (no crops around the prediction)");
+  track_cmd->add_option("--fps", track.fps, "Frame rate of an image folder")->capture_default_str();
+  track_cmd->add_option("--threads", track.threads, "OpenCV DNN threads")->capture_default_str();
+  track_cmd->add_flag("--quiet", track.quiet, "No summary");
+
   CLI11_PARSE(app, argc, argv);
 
   if (render_cmd->parsed()) {
@@ -163,6 +198,7 @@ int main(int argc, char** argv) {
   if (merge_cmd->parsed()) return ldy::tools::run_merge(merge_out, merge_shards, merge_quiet);
   if (validate_cmd->parsed()) return ldy::tools::run_validate(validate_dir);
   if (convert_cmd->parsed()) return ldy::tools::run_convert(convert_dir, convert_format, convert_out);
+  if (track_cmd->parsed()) return ldy::tools::run_track(track);
   if (train_cmd->parsed()) return ldy::tools::run_train_command(train);
   if (anchors_cmd->parsed()) return ldy::tools::run_anchors_command(train, anchor_samples);
   if (export_cmd->parsed()) return ldy::tools::run_export_command(export_options);

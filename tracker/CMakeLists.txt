@@ -5,6 +5,11 @@ add_library(ldy_tracker
   onnx_metadata.cpp
   detector.cpp
   profile_checker.cpp
+  kalman.cpp
+  frame_source.cpp
+  marker_tracker.cpp
+  overlay.cpp
+  track_metrics.cpp
 )
 target_include_directories(ldy_tracker PUBLIC ${PROJECT_SOURCE_DIR})
 target_include_directories(ldy_tracker SYSTEM PUBLIC ${OpenCV_INCLUDE_DIRS})

@@ -31,6 +31,7 @@ struct TrainOptions {
   std::string val_split = "val";
   bool resume = false;                  // continue the run in out_dir
   double time_budget_s = 0.0;           // stop (with a checkpoint) after this long; 0: no limit
+  int64_t max_steps = 0;                // stop (with a checkpoint) after this many steps here; 0: no limit
   double checkpoint_interval_s = 300.0; // also checkpoint this often
   uint64_t seed = 1;
   int threads = 2;                      // libtorch intra-op threads
@@ -44,6 +45,7 @@ struct TrainOptions {
   double momentum = 0.9;
   double weight_decay = 5e-4;
   int burn_in_steps = 100;              // Darknet's burn-in: rate x (step/burn_in)^4
+  std::string objectness = "bce";       // bce, or mse (Darknet, the paper): see yolo_loss.h and docs/training.md
   std::string anchors = "kmeans";       // kmeans (on the training samples' boxes) or yolov2
   std::string curriculum = "128,160@0.8;320@0.2/0.5";
   tracker::NetworkSpec network;         // the paper's by default; anchors and gray_input are set here
@@ -58,8 +60,9 @@ struct TrainOptions {
 
 struct ValidationFigures {
   int images = 0;
-  double recall = 0.0;             // best box with IoU >= 0.5
-  double mean_iou = 0.0;           // of the best box (0 where none)
+  double recall = 0.0;             // top box with IoU >= 0.5 and confidence >= 0.1
+  double mean_iou = 0.0;           // of the top box, whatever its confidence
+  double mean_confidence = 0.0;    // of the top box
   double median_center_error_px = 0.0;
   double mean_center_error_px = 0.0;  // over images with a box
 };

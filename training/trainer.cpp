@@ -38,10 +38,12 @@ void TrainOptions::check() const {
   if (batch < 1) bad("--batch must be at least 1");
   if (images < 1) bad("--images must be positive");
   if (epoch_images < 1) bad("--epoch-images must be positive");
+  if (max_steps < 0) bad("--max-steps must not be negative");
   if (!(learning_rate > 0.0)) bad("--lr must be positive");
   if (!(momentum >= 0.0 && momentum < 1.0)) bad("--momentum must be in [0, 1)");
   if (!(weight_decay >= 0.0)) bad("--decay must not be negative");
   if (anchors != "kmeans" && anchors != "yolov2") bad("--anchors must be kmeans or yolov2");
+  if (objectness != "mse" && objectness != "bce") bad("--objectness must be mse or bce");
   if (val_images < 1) bad("--val-images must be positive");
   if (val_size < 32 || val_size % 32 || val_crop_size < 32 || val_crop_size % 32)
     bad("--val-size and --val-crop-size must be positive multiples of 32");
@@ -161,14 +163,17 @@ ValidationFigures validate(LightDenseYolo& model, const std::vector<ValidationIm
     tracker::fill_network_input(bgr, v.window, s, model->spec.gray_input, pixels.data());
     const torch::Tensor output = model->forward(torch::from_blob(pixels.data(), {1, 3, s, s})).contiguous();
     const auto detections = tracker::decode_yolo(output.data_ptr<float>(), s / tracker::NetworkSpec::kStride,
-                                                 s / tracker::NetworkSpec::kStride, model->spec, min_confidence);
+                                                 s / tracker::NetworkSpec::kStride, model->spec, 0.0);
     const Box& truth = v.image->boxes[0];
     ++figures.images;
     if (detections.empty()) continue;
+    // The top box, whatever its confidence: IoU and centre error say how
+    // well the network localises; recall also needs the confidence.
     const Box box = tracker::image_box_from_input(detections[0].box, v.window, s);
     const double iou = tracker::box_iou(box, truth);
     iou_sum += iou;
-    if (iou >= 0.5) ++found;
+    figures.mean_confidence += detections[0].confidence;
+    if (iou >= 0.5 && detections[0].confidence >= min_confidence) ++found;
     center_errors.push_back(std::hypot((box[0] + box[2] - truth[0] - truth[2]) / 2,
                                        (box[1] + box[3] - truth[1] - truth[3]) / 2));
   }
@@ -176,6 +181,7 @@ ValidationFigures validate(LightDenseYolo& model, const std::vector<ValidationIm
   if (figures.images) {
     figures.recall = static_cast<double>(found) / figures.images;
     figures.mean_iou = iou_sum / figures.images;
+    figures.mean_confidence /= figures.images;
   }
   if (!center_errors.empty()) {
     double sum = 0.0;
@@ -193,6 +199,7 @@ json figures_json(const ValidationFigures& f) {
   return {{"images", f.images},
           {"recall_iou50", f.recall},
           {"mean_iou", f.mean_iou},
+          {"mean_top_confidence", f.mean_confidence},
           {"median_center_error_px", std::isnan(f.median_center_error_px) ? json(nullptr) : json(f.median_center_error_px)},
           {"mean_center_error_px", std::isnan(f.mean_center_error_px) ? json(nullptr) : json(f.mean_center_error_px)}};
 }
@@ -290,11 +297,18 @@ json run_identity(const TrainOptions& o) {
           {"weight_decay", o.weight_decay},
           {"burn_in_steps", o.burn_in_steps},
           {"anchors", o.anchors},
+          {"objectness", o.objectness},
           {"curriculum", o.curriculum},
           {"gray_input", o.network.gray_input},
+          {"stem_channels", o.network.stem_channels},
           {"growth", o.network.growth},
+          {"bottleneck_width", o.network.bottleneck_width},
           {"block1_layers", o.network.block1_layers},
           {"block2_layers", o.network.block2_layers},
+          {"transition1_channels", o.network.transition1_channels},
+          {"transition2_channels", o.network.transition2_channels},
+          {"lateral_channels", o.network.lateral_channels},
+          {"head_channels", o.network.head_channels},
           {"val_images", o.val_images},
           {"val_size", o.val_size},
           {"val_crop_size", o.val_crop_size}};
@@ -377,6 +391,7 @@ TrainResult run_train(const TrainOptions& options_in) {
                                " says " + std::to_string(step));
   }
   model->train();
+  const int64_t first_step = step;
 
   const auto val_frames = validation_set(val_images, options.val_images, false);
   const auto val_crops = validation_set(val_images, options.val_images, true);
@@ -421,7 +436,9 @@ TrainResult run_train(const TrainOptions& options_in) {
   {
     BatchLoader loader(options, phases, train_images, step);
     while (step < steps) {
-      if (g_stop_requested || (options.time_budget_s > 0 && seconds_since(start) >= options.time_budget_s)) break;
+      if (g_stop_requested || (options.time_budget_s > 0 && seconds_since(start) >= options.time_budget_s) ||
+          (options.max_steps > 0 && step - first_step >= options.max_steps))
+        break;
       Batch batch = loader.next();
       const double rate = learning_rate_at(options, step);
       for (auto& group : optimizer.param_groups())
@@ -430,7 +447,9 @@ TrainResult run_train(const TrainOptions& options_in) {
       const torch::Tensor input = torch::from_blob(batch.pixels.data(), {options.batch, 3, s, s});
       optimizer.zero_grad();
       const torch::Tensor output = model->forward(input);
-      YoloLoss loss = yolo_v2_loss(output, batch.boxes, options.network, YoloLossOptions{}, step * options.batch);
+      YoloLossOptions loss_options;
+      loss_options.objectness_bce = options.objectness == "bce";
+      YoloLoss loss = yolo_v2_loss(output, batch.boxes, options.network, loss_options, step * options.batch);
       loss.total.backward();
       optimizer.step();
       const double value = loss.total.item<double>();
@@ -462,11 +481,11 @@ TrainResult run_train(const TrainOptions& options_in) {
         append_log(line);
         if (!options.quiet)
           std::printf("ldy train: step %lld/%lld  loss %.3f  lr %.2g  %.1f img/s | val frame@%d R %.2f IoU %.2f "
-                      "CE %.1f px | crop@%d R %.2f IoU %.2f CE %.1f px\n",
+                      "CE %.1f px conf %.2f | crop@%d R %.2f IoU %.2f CE %.1f px conf %.2f\n",
                       static_cast<long long>(step), static_cast<long long>(steps), mean_loss, rate,
                       epoch_images / epoch_s, options.val_size, frame.recall, frame.mean_iou,
-                      frame.median_center_error_px, options.val_crop_size, crop.recall, crop.mean_iou,
-                      crop.median_center_error_px);
+                      frame.median_center_error_px, frame.mean_confidence, options.val_crop_size, crop.recall,
+                      crop.mean_iou, crop.median_center_error_px, crop.mean_confidence);
         std::fflush(stdout);
         epoch_loss = 0.0;
         epoch_batches = 0;
@@ -504,7 +523,6 @@ void run_export(const ExportOptions& options) {
   const std::string output = model->export_to(graph);
   auto metadata = spec.to_metadata();
   metadata.emplace_back("ldy.trained_images", std::to_string(state.value("images_seen", 0LL)));
-  metadata.emplace_back("ldy.trained_wall_s", std::to_string(state.value("wall_s", 0.0)));
   graph.write(options.out_path, output, spec.output_channels(), metadata);
 }
 

@@ -106,8 +106,19 @@ YoloLoss yolo_v2_loss(const torch::Tensor& output, const std::vector<std::vector
                                                      ((x - tensor(target_x)).pow(2) + (y - tensor(target_y)).pow(2) +
                                                       (w - tensor(target_w)).pow(2) + (h - tensor(target_h)).pow(2)))
                                                         .sum();
-  const torch::Tensor object = options.object_scale * (resp * (objectness - tensor(target_iou)).pow(2)).sum();
-  const torch::Tensor no_object = options.noobject_scale * (noobj * objectness.pow(2)).sum();
+  torch::Tensor object, no_object;
+  if (options.objectness_bce) {
+    const torch::Tensor logit = out.select(2, 4);
+    object = options.object_scale *
+             (resp * torch::binary_cross_entropy_with_logits(logit, tensor(target_iou), {}, {}, at::Reduction::None)).sum();
+    no_object = options.noobject_scale *
+                (noobj * torch::binary_cross_entropy_with_logits(logit, torch::zeros_like(logit), {}, {},
+                                                                 at::Reduction::None))
+                    .sum();
+  } else {
+    object = options.object_scale * (resp * (objectness - tensor(target_iou)).pow(2)).sum();
+    no_object = options.noobject_scale * (noobj * objectness.pow(2)).sum();
+  }
   torch::Tensor classes = torch::zeros({}, output.options());
   if (spec.classes > 1) {
     const torch::Tensor probabilities = torch::softmax(out.narrow(2, 5, spec.classes), 2);

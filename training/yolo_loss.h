@@ -2,7 +2,8 @@
 // trained): squared errors summed over the grid, averaged over the batch.
 //  - coordinates of the responsible anchor (the best-shaped anchor in the
 //    cell holding the box centre), weighted by 2 - w h (small boxes count more);
-//  - objectness of that anchor toward the IoU of its prediction (rescore);
+//  - objectness of that anchor toward the IoU of its prediction (rescore),
+//    as squared error (Darknet) or, as an option, binary cross-entropy;
 //  - no-object for all other anchors whose best IoU with any box is under the
 //    ignore threshold;
 //  - class probabilities (softmax) toward one-hot; zero with one class;
@@ -24,6 +25,10 @@ struct YoloLossOptions {
   double noobject_scale = 1.0;
   double class_scale = 1.0;
   double ignore_iou = 0.6;
+  // Objectness as Darknet's squared error on the sigmoid (the paper's), or as
+  // binary cross-entropy on the logit (YOLO v3 and later), whose gradient
+  // does not vanish when the sigmoid saturates: same targets either way.
+  bool objectness_bce = true;
   int64_t prior_images = 12800;  // Darknet's warm-up toward the priors
   double prior_scale = 0.01;
 };

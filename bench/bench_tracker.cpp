@@ -1,0 +1,117 @@
+// Detector and tracker throughput.
+//
+//   build/bench/ldy_bench_tracker --benchmark_repetitions=3 --benchmark_report_aggregates_only=true
+//
+// BM_DetectorForward/S: the full Table 3 network (random weights) in OpenCV
+//   DNN at S x S, 2 threads: ms per frame (issue 5 asks for 320).
+// BM_TrainStep/S: one libtorch SGD step of the full network on a batch of 8
+//   at S x S, 2 threads: images per second (issue 5 asks for 160 and 320).
+// BM_Track/full_frame: ldy track end to end on a 1280 x 720 MP4 of the
+//   default descent (decode, track, JSON): frames per second, with crops
+//   around the Kalman prediction (0) or the full network on every frame (1).
+//   Uses the shipped model; skipped when models/lightdenseyolo.onnx is absent.
+#include <filesystem>
+
+#include <benchmark/benchmark.h>
+#include <opencv2/core/utility.hpp>
+#include <torch/torch.h>
+
+#include "tools/render_command.h"
+#include "tools/track_command.h"
+#include "tracker/detector.h"
+#include "training/lightdenseyolo.h"
+#include "training/onnx_graph.h"
+#include "training/yolo_loss.h"
+
+namespace {
+
+namespace fs = std::filesystem;
+using namespace ldy;
+
+const std::string& random_model_path() {
+  static const std::string path = [] {
+    const std::string p = (fs::temp_directory_path() / "ldy_bench_table3.onnx").string();
+    torch::manual_seed(1);
+    training::LightDenseYolo model{tracker::NetworkSpec{}};
+    model->eval();
+    training::OnnxGraphBuilder graph(320, 11);
+    const std::string output = model->export_to(graph);
+    graph.write(p, output, model->spec.output_channels(), model->spec.to_metadata());
+    return p;
+  }();
+  return path;
+}
+
+void BM_DetectorForward(benchmark::State& state) {
+  cv::setNumThreads(2);
+  tracker::Detector detector(random_model_path());
+  const int size = static_cast<int>(state.range(0));
+  const int shape[4] = {1, 3, size, size};
+  cv::Mat blob(4, shape, CV_32F);
+  cv::randu(blob, 0.0f, 1.0f);
+  detector.forward(blob);  // warm-up: OpenCV allocates on the first call
+  for (auto _ : state) benchmark::DoNotOptimize(detector.forward(blob));
+  state.counters["ms_per_frame"] = benchmark::Counter(1e-3, benchmark::Counter::kIsIterationInvariantRate |
+                                                                benchmark::Counter::kInvert);
+}
+BENCHMARK(BM_DetectorForward)->Arg(320)->Arg(160)->Arg(128)->Arg(96)->Unit(benchmark::kMillisecond)->UseRealTime();
+
+void BM_TrainStep(benchmark::State& state) {
+  at::set_num_threads(2);
+  torch::manual_seed(1);
+  tracker::NetworkSpec spec;
+  training::LightDenseYolo model(spec);
+  model->train();
+  torch::optim::SGD optimizer(model->parameters(), torch::optim::SGDOptions(1e-3).momentum(0.9).weight_decay(5e-4));
+  const int size = static_cast<int>(state.range(0)), batch = 8;
+  const torch::Tensor input = torch::rand({batch, 3, size, size});
+  std::vector<std::vector<std::array<double, 4>>> boxes(batch, {{size * 0.4, size * 0.4, size * 0.55, size * 0.55}});
+  for (auto _ : state) {
+    optimizer.zero_grad();
+    const auto loss = training::yolo_v2_loss(model->forward(input), boxes, spec, {}, 1 << 20);
+    loss.total.backward();
+    optimizer.step();
+  }
+  state.SetItemsProcessed(state.iterations() * batch);
+}
+BENCHMARK(BM_TrainStep)->Arg(160)->Arg(320)->Unit(benchmark::kMillisecond)->UseRealTime()->MinTime(20.0);
+
+const std::string& descent_video() {
+  static const std::string path = [] {
+    const fs::path dir = fs::temp_directory_path() / "ldy_bench_descent";
+    fs::remove_all(dir);
+    tools::RenderOptions render;
+    render.out_dir = (dir / "frames").string();
+    render.frames = 150;
+    render.video_path = (dir / "descent.mp4").string();
+    render.quiet = true;
+    if (tools::run_render(render) != 0) throw std::runtime_error("cannot render the benchmark descent");
+    return render.video_path;
+  }();
+  return path;
+}
+
+void BM_Track(benchmark::State& state) {
+  tools::TrackOptions options;
+  options.model = tools::default_model_path();
+  if (!fs::exists(options.model)) {
+    state.SkipWithError("no shipped model");
+    return;
+  }
+  options.input = descent_video();
+  options.out = (fs::temp_directory_path() / "ldy_bench_track.jsonl").string();
+  options.full_frame = state.range(0) != 0;
+  options.quiet = true;
+  int frames = 0;
+  for (auto _ : state) {
+    tracker::TrackSummary summary;
+    if (tools::run_track(options, &summary) != 0) state.SkipWithError("ldy track failed");
+    frames = summary.frames;
+  }
+  state.counters["frames_per_s"] = benchmark::Counter(frames, benchmark::Counter::kIsIterationInvariantRate);
+}
+BENCHMARK(BM_Track)->ArgName("full_frame")->Arg(0)->Arg(1)->Unit(benchmark::kSecond)->UseRealTime()->Iterations(1);
+
+}  // namespace
+
+BENCHMARK_MAIN();

@@ -1,0 +1,181 @@
+#include "tools/track_command.h"
+
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <memory>
+
+#include <nlohmann/json.hpp>
+#include <opencv2/core/utility.hpp>
+#include <opencv2/imgcodecs.hpp>
+#include <opencv2/videoio.hpp>
+
+#include "annotations/atomic_file.h"
+#include "tracker/detector.h"
+#include "tracker/frame_source.h"
+#include "tracker/marker_tracker.h"
+#include "tracker/overlay.h"
+
+namespace ldy::tools {
+
+namespace fs = std::filesystem;
+using json = nlohmann::json;
+
+std::string default_model_path() {
+  const char* relative = "models/lightdenseyolo.onnx";
+  if (fs::exists(relative)) return relative;
+  return std::string(LDY_SOURCE_DIR) + "/" + relative;
+}
+
+namespace {
+
+json optional_json(const std::optional<double>& v) { return v ? json(*v) : json(nullptr); }
+template <size_t N>
+json optional_json(const std::optional<std::array<double, N>>& v) {
+  return v ? json(*v) : json(nullptr);
+}
+
+// Writes overlay frames to a video (renamed into place when complete) or
+// to a folder of PNG images.
+class OverlayWriter {
+ public:
+  OverlayWriter(const std::string& path, double fps) : path_(path), fps_(fps) {
+    const std::string ext = fs::path(path).extension().string();
+    is_video_ = ext == ".mp4" || ext == ".avi";
+    if (is_video_) {
+      tmp_ = (fs::path(path).parent_path() / ("." + fs::path(path).filename().string() + ".tmp" + ext)).string();
+    } else {
+      fs::create_directories(path);
+    }
+  }
+  ~OverlayWriter() {
+    if (writer_) {
+      writer_->release();
+      std::error_code ignored;
+      if (!finished_) fs::remove(tmp_, ignored);
+    }
+  }
+  void write(const cv::Mat& frame, const std::string& name) {
+    if (!is_video_) {
+      const std::string file = (fs::path(path_) / (fs::path(name).stem().string() + ".png")).string();
+      annotations::write_atomically(file, [&](const std::string& tmp) {
+        if (!cv::imwrite(tmp + ".png", frame)) throw std::runtime_error(file + ": cannot write");
+        fs::rename(tmp + ".png", tmp);
+      });
+      return;
+    }
+    if (!writer_) {
+      const int fourcc = fs::path(path_).extension() == ".avi" ? cv::VideoWriter::fourcc('M', 'J', 'P', 'G')
+                                                               : cv::VideoWriter::fourcc('m', 'p', '4', 'v');
+      writer_ = std::make_unique<cv::VideoWriter>(tmp_, fourcc, fps_, frame.size());
+      if (!writer_->isOpened()) throw std::runtime_error(path_ + ": cannot open a video writer");
+      size_ = frame.size();
+    }
+    if (frame.size() != size_) return;  // a dataset's sequences share one size; the source checks it
+    writer_->write(frame);
+  }
+  void finish() {
+    if (!writer_) return;
+    writer_->release();
+    std::error_code ec;
+    fs::rename(tmp_, path_, ec);
+    if (ec) throw std::runtime_error(path_ + ": cannot rename the video into place: " + ec.message());
+    finished_ = true;
+  }
+
+ private:
+  std::string path_, tmp_;
+  double fps_;
+  bool is_video_ = false, finished_ = false;
+  std::unique_ptr<cv::VideoWriter> writer_;
+  cv::Size size_;
+};
+
+}  // namespace
+
+int run_track(const TrackOptions& options, tracker::TrackSummary* summary_out) {
+  try {
+    tracker::TrackerOptions tracker_options;
+    if (options.method == "ldy") {
+      tracker_options.checker = tracker::CheckerMode::kV2;
+    } else if (options.method == "ldy-pc1") {
+      tracker_options.checker = tracker::CheckerMode::kV1;
+    } else if (options.method == "ldy-nopc") {
+      tracker_options.checker = tracker::CheckerMode::kNone;
+    } else {
+      throw std::invalid_argument("--method must be ldy, ldy-pc1 or ldy-nopc, not '" + options.method + "'");
+    }
+    tracker_options.full_frame_every_frame = options.full_frame;
+    if (options.threads < 1) throw std::invalid_argument("--threads must be at least 1");
+    cv::setNumThreads(options.threads);
+    const std::string model_path = options.model.empty() ? default_model_path() : options.model;
+    tracker::Detector detector(model_path);
+    auto source = tracker::open_frame_source(options.input, options.fps);
+    tracker::MarkerTracker tracker(detector, tracker_options);
+    std::unique_ptr<OverlayWriter> overlay;
+    if (!options.overlay.empty()) overlay = std::make_unique<OverlayWriter>(options.overlay, options.fps);
+
+    std::string lines;
+    tracker::TrackSummary summary;
+    tracker::Frame frame;
+    double read_ms = 0.0;
+    auto read_start = std::chrono::steady_clock::now();
+    while (source->next(frame)) {
+      read_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - read_start).count();
+      if (frame.starts_sequence) tracker.reset();
+      const tracker::TrackResult r = tracker.process(frame.bgr, frame.time_s);
+      json line = {{"image", frame.image},
+                   {"frame", frame.frame},
+                   {"time_s", frame.time_s},
+                   {"center_px", optional_json(r.center_px)},
+                   {"direction_deg", optional_json(r.direction_deg)},
+                   {"direction_confidence", r.direction_confidence},
+                   {"bbox_px", optional_json(r.bbox_px)},
+                   {"confidence", r.confidence},
+                   {"state", tracker::to_string(r.state)},
+                   {"method", options.method + (options.full_frame ? "-full" : "")},
+                   {"full_frame", r.used_full_frame},
+                   {"refined", r.refined},
+                   {"timing_ms",
+                    {{"read", read_ms},
+                     {"preprocess", r.times.preprocess_ms},
+                     {"detect", r.times.detect_ms},
+                     {"profile", r.times.profile_ms},
+                     {"kalman", r.times.kalman_ms},
+                     {"track", r.times.total_ms}}}};
+      if (!frame.sequence.empty()) line["sequence"] = frame.sequence;
+      lines += line.dump() + "\n";
+      if (frame.truth)
+        tracker::accumulate(summary, *frame.truth, r.center_px, r.direction_deg, r.bbox_px, r.times.total_ms);
+      else
+        summary.frames++, summary.total_ms += r.times.total_ms;
+      if (overlay) {
+        cv::Mat drawn = frame.bgr.clone();
+        tracker::draw_overlay(drawn, r);
+        overlay->write(drawn, frame.image);
+      }
+      read_start = std::chrono::steady_clock::now();
+    }
+    if (overlay) overlay->finish();
+    annotations::write_text_atomically(options.out, lines);
+    if (!options.quiet) {
+      std::printf("ldy track: %d frames of %s, %.1f frames/s (tracker only, %s)\n", summary.frames,
+                  source->description().c_str(), summary.fps(), options.method.c_str());
+      if (source->has_truth())
+        std::printf("ldy track: recall (IoU >= 0.5) %.3f of %d marker frames; centre error mean %.2f px, median %.2f px;"
+                    " direction error mean %.2f deg, median %.2f deg, known on %.0f %% of frames; %d false outputs\n",
+                    summary.recall(), summary.marker_frames, summary.mean_center_error_px(),
+                    summary.median_center_error_px(), summary.mean_direction_error_deg(),
+                    summary.median_direction_error_deg(), 100.0 * summary.direction_known_share(),
+                    summary.false_outputs);
+    }
+    if (summary_out) *summary_out = summary;
+    return 0;
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "ldy track: error: %s\n", e.what());
+    return 1;
+  }
+}
+
+}  // namespace ldy::tools

@@ -1,0 +1,31 @@
+// ldy track: the integrated tracker on a video, an image folder or a
+// rendered sequence / dataset; JSON lines out, an optional overlay, and a
+// summary against the ground truth when the input has one.
+#pragma once
+
+#include <string>
+
+#include "tracker/track_metrics.h"
+
+namespace ldy::tools {
+
+struct TrackOptions {
+  std::string model;            // ONNX; empty: the shipped models/lightdenseyolo.onnx
+  std::string input;            // video, image folder, or folder with groundtruth.jsonl
+  std::string out = "results.jsonl";
+  std::string overlay;          // .mp4/.avi video, or a folder of images; empty: none
+  std::string method = "ldy";   // ldy (Profile Checker v2), ldy-pc1, ldy-nopc
+  bool full_frame = false;      // run the full 320 x 320 network on every frame (the paper's plain flow)
+  double fps = 30.0;            // frame rate of an image folder
+  int threads = 2;
+  bool quiet = false;
+};
+
+// The model file the tracker uses when none is given.
+std::string default_model_path();
+
+// Returns the exit status; prints errors naming the file. `summary` (if not
+// null) receives the figures against the ground truth.
+int run_track(const TrackOptions& options, tracker::TrackSummary* summary = nullptr);
+
+}  // namespace ldy::tools

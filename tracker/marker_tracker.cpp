@@ -1,0 +1,149 @@
+#include "tracker/marker_tracker.h"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+
+#include <opencv2/core.hpp>
+
+#include "tracker/profile_checker.h"
+
+namespace ldy::tracker {
+
+namespace {
+
+using Clock = std::chrono::steady_clock;
+double ms_since(Clock::time_point t) { return std::chrono::duration<double, std::milli>(Clock::now() - t).count(); }
+
+// The paper's gray: the mean of R, G and B, over a region of the frame
+// (returned as a full-size image that is valid inside `region`).
+cv::Mat gray_mean(const cv::Mat& bgr, const cv::Rect& region) {
+  cv::Mat gray(bgr.size(), CV_8U, cv::Scalar(0));
+  const cv::Rect r = region & cv::Rect(0, 0, bgr.cols, bgr.rows);
+  if (r.area() == 0) return gray;
+  cv::transform(bgr(r), gray(r), cv::Matx13f(1.0f / 3, 1.0f / 3, 1.0f / 3));
+  return gray;
+}
+
+}  // namespace
+
+const char* to_string(TrackState state) {
+  switch (state) {
+    case TrackState::kDetected: return "detected";
+    case TrackState::kPredicted: return "predicted";
+    case TrackState::kLost: return "lost";
+  }
+  return "lost";
+}
+
+MarkerTracker::MarkerTracker(Detector& detector, TrackerOptions options)
+    : detector_(detector), options_(options), kalman_(options.kalman) {}
+
+void MarkerTracker::reset() {
+  kalman_.reset();
+  last_time_s_.reset();
+  predicted_frames_ = 0;
+}
+
+TrackResult MarkerTracker::process(const cv::Mat& bgr, double time_s) {
+  const auto start = Clock::now();
+  TrackResult result;
+  auto t = Clock::now();
+  const double dt = last_time_s_ ? time_s - *last_time_s_ : 0.0;
+  last_time_s_ = time_s;
+  if (kalman_.initialised()) kalman_.predict(dt);
+  result.times.kalman_ms += ms_since(t);
+
+  // Where to look: a crop around the prediction while a track is held.
+  const bool tracking = kalman_.initialised() && !options_.full_frame_every_frame;
+  cv::Rect window(0, 0, bgr.cols, bgr.rows);
+  int input_size = options_.acquire_size;
+  if (tracking) {
+    const double side = std::max<double>(options_.min_crop_px,
+                                         options_.crop_factor * kalman_.size() + 4.0 * kalman_.centre_sigma_px());
+    if (side < 0.9 * std::min(bgr.cols, bgr.rows)) {
+      const Eigen::Vector2d c = kalman_.centre();
+      const int s = static_cast<int>(std::lround(side));
+      window = cv::Rect(static_cast<int>(std::lround(c.x() + 0.5 - s / 2.0)),
+                        static_cast<int>(std::lround(c.y() + 0.5 - s / 2.0)), s, s);
+      input_size = options_.crop_size;
+    }
+  }
+  result.used_full_frame = input_size == options_.acquire_size;
+
+  t = Clock::now();
+  const std::vector<ImageDetection> detections = detector_.detect(bgr, window, input_size);
+  result.times.detect_ms = ms_since(t);
+
+  // The best detection that passes the gate (or, acquiring, the threshold).
+  const ImageDetection* chosen = nullptr;
+  for (const ImageDetection& d : detections) {
+    const Eigen::Vector2d centre((d.bbox_px[0] + d.bbox_px[2]) / 2, (d.bbox_px[1] + d.bbox_px[3]) / 2);
+    if (kalman_.initialised()) {
+      if (d.confidence < options_.track_confidence) break;  // sorted by confidence
+      const bool near = (centre - kalman_.centre()).norm() <= options_.gate_min_px ||
+                        kalman_.centre_distance2(centre, options_.kalman.measurement_px + 0.05 * kalman_.size()) <=
+                            options_.gate_chi2;
+      if (!near) continue;
+    } else if (d.confidence < options_.acquire_confidence) {
+      break;
+    }
+    chosen = &d;
+    break;
+  }
+
+  if (chosen) {
+    const auto& b = chosen->bbox_px;
+    Eigen::Vector2d centre((b[0] + b[2]) / 2, (b[1] + b[3]) / 2);
+    const double size = 0.5 * ((b[2] - b[0]) + (b[3] - b[1]));
+    double noise = options_.kalman.measurement_px + 0.05 * size;
+    result.confidence = chosen->confidence;
+    const bool large = (b[2] - b[0]) >= options_.large_box_px && (b[3] - b[1]) >= options_.large_box_px;
+    if (large && options_.checker != CheckerMode::kNone) {
+      t = Clock::now();
+      const double margin = 0.15 * std::max(b[2] - b[0], b[3] - b[1]);
+      const cv::Rect region(static_cast<int>(b[0] - margin), static_cast<int>(b[1] - margin),
+                            static_cast<int>(b[2] - b[0] + 2 * margin), static_cast<int>(b[3] - b[1] + 2 * margin));
+      const cv::Mat gray = gray_mean(bgr, region);
+      result.times.preprocess_ms += ms_since(t);
+      t = Clock::now();
+      const ProfileResult profile =
+          options_.checker == CheckerMode::kV2 ? profile_checker_v2(gray, b) : profile_checker_v1(gray, b);
+      result.times.profile_ms = ms_since(t);
+      if (profile.found) {
+        centre = {profile.center_px[0], profile.center_px[1]};
+        noise = options_.checker == CheckerMode::kV2 ? options_.kalman.refined_measurement_px : noise;
+        result.refined = true;
+        result.direction_deg = profile.direction_deg;
+        result.direction_confidence = profile.direction_deg ? profile.direction_confidence : 0.0;
+      }
+    }
+    t = Clock::now();
+    kalman_.update(centre, size, noise);
+    result.times.kalman_ms += ms_since(t);
+    predicted_frames_ = 0;
+    result.state = TrackState::kDetected;
+    // The refined centre is the measurement the filter trusts most; report
+    // the filtered centre, which also smooths the box centre of small boxes.
+    const Eigen::Vector2d filtered = kalman_.centre();
+    result.center_px = std::array<double, 2>{filtered.x(), filtered.y()};
+    const double half_w = (b[2] - b[0]) / 2, half_h = (b[3] - b[1]) / 2;
+    result.bbox_px = std::array<double, 4>{filtered.x() - half_w, filtered.y() - half_h, filtered.x() + half_w,
+                                           filtered.y() + half_h};
+  } else if (kalman_.initialised() && predicted_frames_ < options_.max_predicted_frames) {
+    ++predicted_frames_;
+    result.state = TrackState::kPredicted;
+    const Eigen::Vector2d c = kalman_.centre();
+    const double half = kalman_.size() / 2;
+    result.center_px = std::array<double, 2>{c.x(), c.y()};
+    result.bbox_px = std::array<double, 4>{c.x() - half, c.y() - half, c.x() + half, c.y() + half};
+  } else {
+    kalman_.reset();
+    predicted_frames_ = 0;
+    result.state = TrackState::kLost;
+  }
+  result.times.total_ms = ms_since(start);
+  return result;
+}
+
+}  // namespace ldy::tracker

@@ -1,0 +1,74 @@
+// The integrated tracker of Nguyen et al. 2018, Figure 1: lightDenseYOLO,
+// Profile Checker v2 on large boxes, and a Kalman filter, made fast enough
+// for 30 fps on two cores by the Kalman prediction: while a track is held,
+// the detector runs on a crop around the predicted marker at native
+// resolution (a small input); the full frame, resized to 320 x 320 as in the
+// paper, is used only to acquire or reacquire.
+#pragma once
+
+#include <array>
+#include <optional>
+#include <string>
+
+#include <opencv2/core.hpp>
+
+#include "tracker/detector.h"
+#include "tracker/kalman.h"
+
+namespace ldy::tracker {
+
+enum class CheckerMode { kV2, kV1, kNone };  // ldy, ldy-pc1, ldy-nopc
+
+struct TrackerOptions {
+  CheckerMode checker = CheckerMode::kV2;
+  int acquire_size = 320;           // full-frame input (Table 3)
+  int crop_size = 128;              // input of the crop around the prediction
+  double crop_factor = 3.0;         // crop side / predicted marker size
+  int min_crop_px = 96;             // smallest crop side, px of the frame
+  double acquire_confidence = 0.2;  // to start a track from the full frame
+  double track_confidence = 0.05;   // to keep it from a crop
+  double gate_chi2 = 13.8;          // 99.9 % of a 2-D Gaussian
+  double gate_min_px = 6.0;         // never gate tighter than this
+  int max_predicted_frames = 15;    // then the track is lost (0.5 s at 30 fps)
+  double large_box_px = 150.0;      // boxes at least this wide and high go through the Profile Checker
+  bool full_frame_every_frame = false;  // the paper's plain pipeline: no crops (for comparison)
+  KalmanOptions kalman;
+};
+
+enum class TrackState { kDetected, kPredicted, kLost };
+const char* to_string(TrackState state);
+
+struct StageTimes {
+  double preprocess_ms = 0, detect_ms = 0, profile_ms = 0, kalman_ms = 0, total_ms = 0;
+};
+
+struct TrackResult {
+  TrackState state = TrackState::kLost;
+  std::optional<std::array<double, 2>> center_px;
+  std::optional<double> direction_deg;   // null when unknown (small boxes, predicted frames)
+  double direction_confidence = 0.0;
+  std::optional<std::array<double, 4>> bbox_px;
+  double confidence = 0.0;               // the detection's; 0 when predicted or lost
+  bool used_full_frame = false;
+  bool refined = false;                  // the Profile Checker measured the centre
+  StageTimes times;
+};
+
+class MarkerTracker {
+ public:
+  MarkerTracker(Detector& detector, TrackerOptions options);
+
+  // Forgets the track (a new sequence starts).
+  void reset();
+  // One frame (8-bit BGR) at time_s seconds.
+  TrackResult process(const cv::Mat& bgr, double time_s);
+
+ private:
+  Detector& detector_;
+  TrackerOptions options_;
+  MarkerKalman kalman_;
+  std::optional<double> last_time_s_;
+  int predicted_frames_ = 0;
+};
+
+}  // namespace ldy::tracker
