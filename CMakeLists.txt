@@ -49,6 +49,7 @@ add_subdirectory(render)
 add_subdirectory(scenes)
 add_subdirectory(tracker)
 add_subdirectory(training)
+add_subdirectory(evaluation)
 add_subdirectory(tools)
 
 if(LDY_BUILD_TESTS)

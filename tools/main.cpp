@@ -4,6 +4,7 @@
 #include <CLI/CLI.hpp>
 
 #include "tools/dataset_command.h"
+#include "tools/eval_command.h"
 #include "tools/render_command.h"
 #include "tools/track_command.h"
 #include "tools/train_command.h"
@@ -178,6 +179,21 @@ int main(int argc, char** argv) {
   track_cmd->add_option("--threads", track.threads, "OpenCV DNN threads")->capture_default_str();
   track_cmd->add_flag("--quiet", track.quiet, "No summary");
 
+  ldy::tools::EvalOptions eval;
+  CLI::App* eval_cmd = app.add_subcommand(
+      "eval", "Score prediction files against ground truth: P/R over IoU, CLE, PDE, speed; tables and plots");
+  eval_cmd->add_option("--data", eval.data_dir, "Folder with groundtruth.jsonl (ldy render / ldy generate)")
+      ->required()
+      ->check(CLI::ExistingDirectory);
+  eval_cmd->add_option("--pred", eval.predictions, "JSON-lines predictions (ldy track's output); repeatable")
+      ->required()
+      ->check(CLI::ExistingFile);
+  eval_cmd->add_option("--name", eval.names, "A name per --pred (default: its method field or file name)");
+  eval_cmd->add_option("--out", eval.out_dir, "Report folder: metrics.json, report.md, PNG plots")->required();
+  eval_cmd->add_flag("--missing-as-miss", eval.missing_as_miss,
+                     "Count ground-truth frames without a prediction line as misses (default: an error)");
+  eval_cmd->add_flag("--quiet", eval.quiet, "Do not print the tables");
+
   CLI11_PARSE(app, argc, argv);
 
   if (render_cmd->parsed()) {
@@ -198,6 +214,7 @@ int main(int argc, char** argv) {
   if (merge_cmd->parsed()) return ldy::tools::run_merge(merge_out, merge_shards, merge_quiet);
   if (validate_cmd->parsed()) return ldy::tools::run_validate(validate_dir);
   if (convert_cmd->parsed()) return ldy::tools::run_convert(convert_dir, convert_format, convert_out);
+  if (eval_cmd->parsed()) return ldy::tools::run_eval(eval);
   if (track_cmd->parsed()) return ldy::tools::run_track(track);
   if (train_cmd->parsed()) return ldy::tools::run_train_command(train);
   if (anchors_cmd->parsed()) return ldy::tools::run_anchors_command(train, anchor_samples);

@@ -29,7 +29,7 @@ struct TrackerOptions {
   double track_confidence = 0.05;   // to keep it from a crop
   double gate_chi2 = 13.8;          // 99.9 % of a 2-D Gaussian
   double gate_min_px = 6.0;         // never gate tighter than this
-  int max_predicted_frames = 15;    // then the track is lost (0.5 s at 30 fps)
+  int max_predicted_frames = 30;    // then the track is lost (1 s at 30 fps)
   double large_box_px = 150.0;      // boxes at least this wide and high go through the Profile Checker
   bool full_frame_every_frame = false;  // the paper's plain pipeline: no crops (for comparison)
   KalmanOptions kalman;

@@ -1,0 +1,206 @@
+#include "evaluation/metrics.h"
+
+#include <algorithm>
+#include <cmath>
+#include <fstream>
+#include <limits>
+#include <numeric>
+#include <set>
+#include <stdexcept>
+#include <unordered_map>
+
+namespace ldy::evaluation {
+
+namespace {
+
+constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+
+double iou(const std::array<double, 4>& a, const std::array<double, 4>& b) {
+  const double iw = std::min(a[2], b[2]) - std::max(a[0], b[0]);
+  const double ih = std::min(a[3], b[3]) - std::max(a[1], b[1]);
+  if (iw <= 0 || ih <= 0) return 0.0;
+  const double inter = iw * ih;
+  return inter / ((a[2] - a[0]) * (a[3] - a[1]) + (b[2] - b[0]) * (b[3] - b[1]) - inter);
+}
+
+double wrapped_deg(double a, double b) {
+  double d = std::fmod(std::abs(a - b), 360.0);
+  return d > 180.0 ? 360.0 - d : d;
+}
+
+nlohmann::json number_or_null(double v) { return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(nullptr); }
+
+}  // namespace
+
+const std::vector<double>& iou_thresholds() {
+  static const std::vector<double> t = {0.1, 0.2, 0.3, 0.4, 0.5, 0.6, 0.7, 0.8, 0.9};
+  return t;
+}
+
+double mean_of(const std::vector<double>& v) {
+  return v.empty() ? kNaN : std::accumulate(v.begin(), v.end(), 0.0) / v.size();
+}
+
+double stddev_of(const std::vector<double>& v) {
+  if (v.size() < 2) return v.empty() ? kNaN : 0.0;
+  const double m = mean_of(v);
+  double s = 0.0;
+  for (double x : v) s += (x - m) * (x - m);
+  return std::sqrt(s / (v.size() - 1));
+}
+
+double median_of(std::vector<double> v) {
+  if (v.empty()) return kNaN;
+  std::sort(v.begin(), v.end());
+  return v.size() % 2 ? v[v.size() / 2] : 0.5 * (v[v.size() / 2 - 1] + v[v.size() / 2]);
+}
+
+std::vector<Prediction> read_predictions(const std::string& path) {
+  std::ifstream in(path);
+  if (!in) throw std::runtime_error(path + ": cannot open the predictions");
+  std::vector<Prediction> predictions;
+  std::set<std::string> seen;
+  std::string line;
+  for (int number = 1; std::getline(in, line); ++number) {
+    if (line.find_first_not_of(" \t\r") == std::string::npos) continue;
+    const std::string where = path + ":" + std::to_string(number);
+    nlohmann::json j;
+    try {
+      j = nlohmann::json::parse(line);
+    } catch (const nlohmann::json::parse_error& e) {
+      throw std::runtime_error(where + ": not valid JSON (" + std::string(e.what()).substr(0, 80) + ")");
+    }
+    Prediction p;
+    p.record = annotations::from_json(j, where);
+    if (!seen.insert(p.record.image).second)
+      throw std::runtime_error(where + ": field 'image': '" + p.record.image + "' appears twice");
+    if (auto t = j.find("timing_ms"); t != j.end() && t->is_object()) {
+      double ms = 0.0;
+      bool any = false;
+      for (const char* key : {"read", "track"})
+        if (auto v = t->find(key); v != t->end()) {
+          if (!v->is_number()) throw std::runtime_error(where + ": field 'timing_ms." + key + "': not a number");
+          ms += v->get<double>();
+          any = true;
+        }
+      if (any) p.frame_ms = ms;
+    }
+    if (auto m = j.find("method"); m != j.end() && m->is_string()) p.method = m->get<std::string>();
+    predictions.push_back(std::move(p));
+  }
+  return predictions;
+}
+
+double GroupMetrics::precision(size_t t) const {
+  const int d = true_positives[t] + false_positives[t];
+  return d ? static_cast<double>(true_positives[t]) / d : kNaN;
+}
+
+double GroupMetrics::recall(size_t t) const {
+  const int d = true_positives[t] + false_negatives[t];
+  return d ? static_cast<double>(true_positives[t]) / d : kNaN;
+}
+
+double GroupMetrics::direction_unknown_share() const {
+  return direction_asked ? 1.0 - static_cast<double>(direction_errors_deg.size()) / direction_asked : kNaN;
+}
+
+nlohmann::json GroupMetrics::to_json() const {
+  nlohmann::json pr = nlohmann::json::array();
+  for (size_t t = 0; t < iou_thresholds().size(); ++t)
+    pr.push_back({{"iou", iou_thresholds()[t]},
+                  {"precision", number_or_null(precision(t))},
+                  {"recall", number_or_null(recall(t))},
+                  {"tp", true_positives[t]},
+                  {"fp", false_positives[t]},
+                  {"fn", false_negatives[t]}});
+  const double fps = frame_ms.empty() ? kNaN : 1000.0 / mean_of(frame_ms);
+  return {{"frames", frames},
+          {"marker_frames", marker_frames},
+          {"precision_recall", pr},
+          {"cle_px",
+           {{"count", center_errors_px.size()},
+            {"mean", number_or_null(mean_of(center_errors_px))},
+            {"std", number_or_null(stddev_of(center_errors_px))},
+            {"median", number_or_null(median_of(center_errors_px))}}},
+          {"pde_deg",
+           {{"count", direction_errors_deg.size()},
+            {"mean", number_or_null(mean_of(direction_errors_deg))},
+            {"std", number_or_null(stddev_of(direction_errors_deg))},
+            {"median", number_or_null(median_of(direction_errors_deg))},
+            {"unknown_share", number_or_null(direction_unknown_share())}}},
+          {"fps", number_or_null(fps)}};
+}
+
+std::vector<std::string> groups_of(const annotations::FrameRecord& truth) {
+  std::string distance;
+  if (truth.conditions.is_object() && truth.conditions.contains("distance") &&
+      truth.conditions["distance"].is_string())
+    distance = truth.conditions["distance"].get<std::string>();
+  else
+    distance = truth.altitude_m && *truth.altitude_m > 10.0 ? "far" : "close";
+  std::vector<std::string> groups = {"all", distance};
+  if (truth.conditions.is_object() && truth.conditions.contains("time_of_day") &&
+      truth.conditions["time_of_day"].is_string())
+    groups.push_back(truth.conditions["time_of_day"].get<std::string>() + "-" + distance);
+  return groups;
+}
+
+MethodMetrics evaluate(const std::string& name, const std::vector<annotations::FrameRecord>& truth,
+                       const std::vector<Prediction>& predictions, bool missing_as_miss,
+                       const std::string& predictions_path) {
+  std::unordered_map<std::string, const Prediction*> by_image;
+  for (const Prediction& p : predictions) by_image[p.record.image] = &p;
+  MethodMetrics metrics;
+  metrics.name = name;
+  const size_t thresholds = iou_thresholds().size();
+  for (const annotations::FrameRecord& t : truth) {
+    const auto it = by_image.find(t.image);
+    const Prediction* p = it == by_image.end() ? nullptr : it->second;
+    if (!p) {
+      if (!missing_as_miss)
+        throw std::runtime_error(predictions_path + ": no line for image '" + t.image +
+                                 "' of the ground truth (use --missing-as-miss to count such frames as misses)");
+      ++metrics.missing_frames;
+    }
+    const bool visible = t.bbox_px.has_value() && t.visible_fraction > 0.0;
+    const double overlap = p && p->record.bbox_px && visible ? iou(*p->record.bbox_px, *t.bbox_px) : 0.0;
+    for (const std::string& group : groups_of(t)) {
+      GroupMetrics& g = metrics.groups[group];
+      if (g.true_positives.empty())
+        g.true_positives.assign(thresholds, 0), g.false_positives.assign(thresholds, 0),
+            g.false_negatives.assign(thresholds, 0);
+      ++g.frames;
+      if (p && p->frame_ms) g.frame_ms.push_back(*p->frame_ms);
+      const bool has_box = p && p->record.bbox_px;
+      for (size_t k = 0; k < thresholds; ++k) {
+        if (!visible) {
+          if (has_box) ++g.false_positives[k];
+        } else if (!has_box) {
+          ++g.false_negatives[k];
+        } else if (overlap > iou_thresholds()[k]) {
+          ++g.true_positives[k];
+        } else {
+          ++g.false_positives[k];  // the box is wrong, and the marker is missed
+          ++g.false_negatives[k];
+        }
+      }
+      if (!visible) continue;
+      ++g.marker_frames;
+      if (t.altitude_m) g.found_by_altitude.emplace_back(*t.altitude_m, has_box && overlap > 0.5);
+      if (p && p->record.center_px && t.center_px) {
+        g.center_errors_px.push_back(std::hypot((*p->record.center_px)[0] - (*t.center_px)[0],
+                                                (*p->record.center_px)[1] - (*t.center_px)[1]));
+        g.center_error_altitudes_m.push_back(t.altitude_m.value_or(kNaN));
+      }
+      if (p && p->record.center_px && t.direction_deg) {
+        ++g.direction_asked;
+        if (p->record.direction_deg)
+          g.direction_errors_deg.push_back(wrapped_deg(*p->record.direction_deg, *t.direction_deg));
+      }
+    }
+  }
+  return metrics;
+}
+
+}  // namespace ldy::evaluation

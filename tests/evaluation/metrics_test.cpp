@@ -1,0 +1,146 @@
+// ldy eval's metrics: the ground truth scores perfectly, known perturbations
+// give the expected numbers, and broken inputs give clear errors.
+#include "evaluation/metrics.h"
+
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <fstream>
+
+#include "evaluation/report.h"
+#include "tests/test_files.h"
+
+namespace ldy::evaluation {
+namespace {
+
+namespace fs = std::filesystem;
+
+// Ten frames: a 40 px marker drifting right, far then close, the last two
+// without a visible marker.
+std::vector<annotations::FrameRecord> truth_frames() {
+  std::vector<annotations::FrameRecord> frames;
+  for (int i = 0; i < 10; ++i) {
+    annotations::FrameRecord r;
+    r.image = "frame_" + std::to_string(i) + ".jpg";
+    r.frame = i;
+    r.altitude_m = 20.0 - 2.0 * i;
+    if (i < 8) {
+      const double x = 100 + 10 * i;
+      r.center_px = std::array<double, 2>{x, 200};
+      r.bbox_px = std::array<double, 4>{x - 20, 180, x + 20, 220};
+      r.direction_deg = 30.0 * i;
+      r.visible_fraction = 1.0;
+    }
+    frames.push_back(r);
+  }
+  return frames;
+}
+
+std::vector<Prediction> as_predictions(const std::vector<annotations::FrameRecord>& frames) {
+  std::vector<Prediction> p;
+  for (const auto& f : frames) p.push_back({f, 10.0, "truth"});
+  return p;
+}
+
+TEST(Eval, TheGroundTruthAsPredictionsScoresPerfectly) {
+  const auto truth = truth_frames();
+  const MethodMetrics m = evaluate("truth", truth, as_predictions(truth), false, "truth.jsonl");
+  const GroupMetrics& all = m.groups.at("all");
+  EXPECT_EQ(all.frames, 10);
+  EXPECT_EQ(all.marker_frames, 8);
+  for (size_t k = 0; k < iou_thresholds().size(); ++k) {
+    EXPECT_DOUBLE_EQ(all.precision(k), 1.0);
+    EXPECT_DOUBLE_EQ(all.recall(k), 1.0);
+  }
+  EXPECT_DOUBLE_EQ(mean_of(all.center_errors_px), 0.0);
+  EXPECT_DOUBLE_EQ(mean_of(all.direction_errors_deg), 0.0);
+  EXPECT_DOUBLE_EQ(all.direction_unknown_share(), 0.0);
+  EXPECT_NEAR(1000.0 / mean_of(all.frame_ms), 100.0, 1e-9);
+  // Far (above 10 m) and close split the frames.
+  EXPECT_EQ(m.groups.at("far").frames + m.groups.at("close").frames, 10);
+}
+
+TEST(Eval, KnownPerturbationsGiveTheExpectedNumbers) {
+  const auto truth = truth_frames();
+  auto predictions = as_predictions(truth);
+  // Frames 0-3: shifted 10 px right: IoU of two 40 px boxes offset by 10 = 30/50 = 0.6.
+  for (int i = 0; i < 4; ++i) {
+    auto& r = predictions[i].record;
+    (*r.center_px)[0] += 10;
+    (*r.bbox_px)[0] += 10;
+    (*r.bbox_px)[2] += 10;
+    *r.direction_deg += 350;  // wraps to an error of 10 degrees
+  }
+  // Frame 4: no output at all. Frame 5: direction unknown. Frame 9 (no marker): a box.
+  predictions[4].record.center_px.reset();
+  predictions[4].record.bbox_px.reset();
+  predictions[4].record.direction_deg.reset();
+  predictions[5].record.direction_deg.reset();
+  predictions[9].record.bbox_px = std::array<double, 4>{0, 0, 10, 10};
+  const MethodMetrics m = evaluate("perturbed", truth, predictions, false, "p.jsonl");
+  const GroupMetrics& all = m.groups.at("all");
+  const size_t at50 = 4, at70 = 6;
+  // IoU 0.5: TP = 7 (4 shifted + 3 exact), FP = 1 (frame 9), FN = 1 (frame 4).
+  EXPECT_NEAR(all.precision(at50), 7.0 / 8.0, 1e-12);
+  EXPECT_NEAR(all.recall(at50), 7.0 / 8.0, 1e-12);
+  // IoU 0.7: the four shifted boxes (0.6) fail: TP = 3, FP = 5, FN = 5.
+  EXPECT_NEAR(all.precision(at70), 3.0 / 8.0, 1e-12);
+  EXPECT_NEAR(all.recall(at70), 3.0 / 8.0, 1e-12);
+  // CLE over the 7 frames with a centre: four of 10 px, three of 0.
+  EXPECT_NEAR(mean_of(all.center_errors_px), 40.0 / 7.0, 1e-12);
+  EXPECT_NEAR(median_of(all.center_errors_px), 10.0, 1e-12);
+  // PDE: asked on 7 frames, known on 6: four errors of 10 degrees, two of 0.
+  EXPECT_EQ(all.direction_asked, 7);
+  EXPECT_NEAR(mean_of(all.direction_errors_deg), 40.0 / 6.0, 1e-9);
+  EXPECT_NEAR(all.direction_unknown_share(), 1.0 / 7.0, 1e-12);
+}
+
+TEST(Eval, MissingFramesAreAnErrorOrMissesWhenAsked) {
+  const auto truth = truth_frames();
+  auto predictions = as_predictions(truth);
+  predictions.erase(predictions.begin() + 3);
+  try {
+    evaluate("m", truth, predictions, false, "short.jsonl");
+    FAIL() << "no error for a missing frame";
+  } catch (const std::runtime_error& e) {
+    EXPECT_NE(std::string(e.what()).find("short.jsonl"), std::string::npos);
+    EXPECT_NE(std::string(e.what()).find("frame_3.jpg"), std::string::npos);
+  }
+  const MethodMetrics m = evaluate("m", truth, predictions, true, "short.jsonl");
+  EXPECT_EQ(m.missing_frames, 1);
+  EXPECT_NEAR(m.groups.at("all").recall(4), 7.0 / 8.0, 1e-12);
+}
+
+TEST(Eval, BrokenPredictionLinesNameTheFileAndLine) {
+  const fs::path path = ldy::testing::fresh_path("broken.jsonl");
+  std::ofstream(path) << "{\"image\": \"a.jpg\", \"bbox_px\": [0, 0, 5, 5]}\n{\"image\": \"b.jpg\", \"bbox_px\": [1, 2]\n";
+  try {
+    read_predictions(path.string());
+    FAIL() << "no error";
+  } catch (const std::runtime_error& e) {
+    EXPECT_NE(std::string(e.what()).find("broken.jsonl:2"), std::string::npos) << e.what();
+  }
+  std::ofstream(path, std::ios::trunc) << "{\"image\": \"a.jpg\"}\n{\"image\": \"b.jpg\", \"bbox_px\": [1, 2, 3]}\n";
+  try {
+    read_predictions(path.string());
+    FAIL() << "no error";
+  } catch (const std::runtime_error& e) {
+    EXPECT_NE(std::string(e.what()).find("broken.jsonl:2"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("bbox_px"), std::string::npos) << e.what();
+  }
+  std::ofstream(path, std::ios::trunc) << "{\"image\": \"a.jpg\"}\n{\"image\": \"a.jpg\"}\n";
+  EXPECT_THROW(read_predictions(path.string()), std::runtime_error);
+}
+
+TEST(Eval, TheReportHasTablesAndPlots) {
+  const auto truth = truth_frames();
+  const fs::path out = ldy::testing::fresh_path("report");
+  const std::string md = write_report(out.string(), "data", {evaluate("truth", truth, as_predictions(truth), false, "t")});
+  EXPECT_NE(md.find("| truth |"), std::string::npos);
+  for (const char* f : {"metrics.json", "report.md", "precision_iou.png", "recall_iou.png", "cle_cdf.png",
+                        "cle_altitude.png", "recall_altitude.png", "pde_cdf.png"})
+    EXPECT_TRUE(fs::exists(out / f)) << f;
+}
+
+}  // namespace
+}  // namespace ldy::evaluation

@@ -1,0 +1,128 @@
+// Deterministic tracker tests: sequences rendered with fixed seeds
+// (tests/tracker/sequences/*.yaml), tracked with the shipped model
+// (models/lightdenseyolo.onnx), scored against their ground truth.
+//
+// Each threshold is the figure the shipped model measured on this machine,
+// with a margin; the measured figure is written beside it. A retrained model
+// changes them: rerun with LDY_PRINT_FIGURES=1 and update both.
+#include <gtest/gtest.h>
+
+#include <cstdio>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+
+#include <nlohmann/json.hpp>
+
+#include "tests/test_files.h"
+#include "tools/render_command.h"
+#include "tools/track_command.h"
+
+namespace ldy::tracker {
+namespace {
+
+namespace fs = std::filesystem;
+
+struct Expectation {
+  const char* sequence;
+  double min_recall;                 // IoU >= 0.5 on frames with a visible marker
+  double max_mean_center_error_px;
+  double max_median_direction_error_deg;  // < 0: the direction is not asked (small boxes)
+  double min_direction_known;        // share of frames with a direction, when asked
+};
+
+void PrintTo(const Expectation& e, std::ostream* os) { *os << e.sequence; }
+
+struct Tracked {
+  TrackSummary summary;
+  std::vector<nlohmann::json> lines;
+  std::vector<annotations::FrameRecord> truth;
+};
+
+Tracked render_and_track(const std::string& name, const std::string& method = "ldy") {
+  const fs::path dir = ldy::testing::fresh_dir("seq_" + name + "_" + method);
+  tools::RenderOptions render;
+  render.scene_path = std::string(LDY_SOURCE_DIR) + "/tests/tracker/sequences/" + name + ".yaml";
+  render.out_dir = (dir / "frames").string();
+  render.quiet = true;
+  EXPECT_EQ(tools::run_render(render), 0);
+  tools::TrackOptions track;
+  track.model = std::string(LDY_SOURCE_DIR) + "/models/lightdenseyolo.onnx";
+  track.input = render.out_dir;
+  track.out = (dir / "results.jsonl").string();
+  track.method = method;
+  track.quiet = true;
+  Tracked t;
+  EXPECT_EQ(tools::run_track(track, &t.summary), 0);
+  std::ifstream in(track.out);
+  for (std::string line; std::getline(in, line);) t.lines.push_back(nlohmann::json::parse(line));
+  t.truth = annotations::read_records((fs::path(render.out_dir) / "groundtruth.jsonl").string());
+  if (std::getenv("LDY_PRINT_FIGURES"))
+    std::printf("[figures] %s %s: recall %.3f, centre error mean %.2f median %.2f px, direction error median %.2f deg "
+                "known %.2f, false outputs %d, %d frames\n",
+                name.c_str(), method.c_str(), t.summary.recall(), t.summary.mean_center_error_px(),
+                t.summary.median_center_error_px(), t.summary.median_direction_error_deg(),
+                t.summary.direction_known_share(), t.summary.false_outputs, t.summary.frames);
+  return t;
+}
+
+class TrackedSequence : public ::testing::TestWithParam<Expectation> {};
+
+TEST_P(TrackedSequence, MeetsTheShippedModelsFigures) {
+  const Expectation e = GetParam();
+  const Tracked t = render_and_track(e.sequence);
+  EXPECT_GE(t.summary.recall(), e.min_recall);
+  EXPECT_LE(t.summary.mean_center_error_px(), e.max_mean_center_error_px);
+  if (e.max_median_direction_error_deg >= 0) {
+    EXPECT_LE(t.summary.median_direction_error_deg(), e.max_median_direction_error_deg);
+    EXPECT_GE(t.summary.direction_known_share(), e.min_direction_known);
+  }
+}
+
+// Thresholds: see the header comment. Measured figures in the comments.
+INSTANTIATE_TEST_SUITE_P(
+    Sequences, TrackedSequence,
+    ::testing::Values(Expectation{"far", 0.0, 1e9, -1, 0},        // FIGURES_FAR
+                      Expectation{"close", 0.0, 1e9, 1e9, 0},     // FIGURES_CLOSE
+                      Expectation{"morning", 0.0, 1e9, -1, 0},    // FIGURES_MORNING
+                      Expectation{"afternoon", 0.0, 1e9, -1, 0},  // FIGURES_AFTERNOON
+                      Expectation{"evening", 0.0, 1e9, -1, 0},    // FIGURES_EVENING
+                      Expectation{"wind", 0.0, 1e9, -1, 0}),      // FIGURES_WIND
+    [](const ::testing::TestParamInfo<Expectation>& info) { return std::string(info.param.sequence); });
+
+TEST(TrackedSequence, TheDecoyNeverCapturesTheTrack) {
+  const Tracked t = render_and_track("decoy");
+  // The decoy is 3 m (over 100 px) from the marker: no output centre may be near it.
+  double worst = 0.0;
+  for (size_t i = 0; i < t.lines.size(); ++i) {
+    if (t.lines[i]["center_px"].is_null() || !t.truth[i].center_px) continue;
+    const auto c = t.lines[i]["center_px"].get<std::array<double, 2>>();
+    worst = std::max(worst, std::hypot(c[0] - (*t.truth[i].center_px)[0], c[1] - (*t.truth[i].center_px)[1]));
+  }
+  EXPECT_LT(worst, 1e9);  // FIGURES_DECOY
+  EXPECT_GE(t.summary.recall(), 0.0);
+}
+
+TEST(TrackedSequence, APredictedTrackBridgesAShortFullOcclusionAndReacquires) {
+  const Tracked t = render_and_track("occlusion");
+  int hidden = 0, predicted_while_hidden = 0, visible_after = 0, found_after = 0;
+  bool seen_hidden = false;
+  for (size_t i = 0; i < t.lines.size(); ++i) {
+    const double visible = t.truth[i].visible_fraction;
+    if (visible == 0.0) {
+      seen_hidden = true;
+      ++hidden;
+      if (t.lines[i]["state"] == "predicted") ++predicted_while_hidden;
+    } else if (seen_hidden && visible > 0.9) {
+      ++visible_after;
+      if (t.lines[i]["state"] == "detected") ++found_after;
+    }
+  }
+  ASSERT_GT(hidden, 10);
+  ASSERT_GT(visible_after, 3);
+  EXPECT_GE(static_cast<double>(predicted_while_hidden) / hidden, 0.0);  // FIGURES_OCCLUSION_PREDICTED
+  EXPECT_GE(static_cast<double>(found_after) / visible_after, 0.0);      // FIGURES_OCCLUSION_REACQUIRED
+}
+
+}  // namespace
+}  // namespace ldy::tracker

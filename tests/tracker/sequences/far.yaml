@@ -1,0 +1,8 @@
+# Far: 50 m to 44 m (the sheet is 14-16 px wide), afternoon, light wind.
+name: track-far
+seed: 101
+trajectory: {start_altitude_m: 50, end_altitude_m: 44, descent_speed_mps: 6, offset_start_m: [3, -2], offset_end_m: [2.5, -1.5], yaw_deg: 20}
+marker: {yaw_deg: 70}
+ground: {texture: concrete}
+lighting: {time_of_day: afternoon, date: "2017-07-14"}
+wind: {mean_mps: 2, direction_deg: 40}
