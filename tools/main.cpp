@@ -170,9 +170,11 @@ int main(int argc, char** argv) {
       ->required();
   track_cmd->add_option("--out", track.out, "JSON-lines results")->capture_default_str();
   track_cmd->add_option("--overlay", track.overlay, "Overlay video (.mp4, .avi) or image folder");
-  track_cmd->add_option("--method", track.method, "ldy (Profile Checker v2), ldy-pc1, ldy-nopc")
+  track_cmd->add_option("--method", track.method,
+                        "ldy (Profile Checker v2), ldy-pc1, ldy-nopc; baselines from the first frame's true box: "
+                        "kcf, csrt, mil, tld, medianflow, atm")
       ->capture_default_str()
-      ->check(CLI::IsMember({"ldy", "ldy-pc1", "ldy-nopc"}));
+      ->check(CLI::IsMember({"ldy", "ldy-pc1", "ldy-nopc", "kcf", "csrt", "mil", "tld", "medianflow", "atm"}));
   track_cmd->add_flag("--full-frame", track.full_frame,
                       "Run the full 320x320 network on every frame (no crops around the prediction)");
   track_cmd->add_option("--fps", track.fps, "Frame rate of an image folder")->capture_default_str();

@@ -12,6 +12,7 @@
 #include <opencv2/videoio.hpp>
 
 #include "annotations/atomic_file.h"
+#include "tracker/baseline_trackers.h"
 #include "tracker/detector.h"
 #include "tracker/frame_source.h"
 #include "tracker/marker_tracker.h"
@@ -97,22 +98,61 @@ class OverlayWriter {
 int run_track(const TrackOptions& options, tracker::TrackSummary* summary_out) {
   try {
     tracker::TrackerOptions tracker_options;
+    const bool box_method = tracker::is_box_tracker(options.method);
     if (options.method == "ldy") {
       tracker_options.checker = tracker::CheckerMode::kV2;
     } else if (options.method == "ldy-pc1") {
       tracker_options.checker = tracker::CheckerMode::kV1;
     } else if (options.method == "ldy-nopc") {
       tracker_options.checker = tracker::CheckerMode::kNone;
-    } else {
-      throw std::invalid_argument("--method must be ldy, ldy-pc1 or ldy-nopc, not '" + options.method + "'");
+    } else if (!box_method) {
+      throw std::invalid_argument("--method must be one of ldy, ldy-pc1, ldy-nopc, kcf, csrt, mil, tld, medianflow, atm;"
+                                  " not '" + options.method + "'");
     }
     tracker_options.full_frame_every_frame = options.full_frame;
     if (options.threads < 1) throw std::invalid_argument("--threads must be at least 1");
     cv::setNumThreads(options.threads);
-    const std::string model_path = options.model.empty() ? default_model_path() : options.model;
-    tracker::Detector detector(model_path);
     auto source = tracker::open_frame_source(options.input, options.fps);
-    tracker::MarkerTracker tracker(detector, tracker_options);
+    std::unique_ptr<tracker::Detector> detector;
+    std::unique_ptr<tracker::MarkerTracker> marker_tracker;
+    std::unique_ptr<tracker::BoxTracker> box_tracker;
+    if (box_method) {
+      if (!source->has_truth())
+        throw std::runtime_error("--method " + options.method + " starts from the first frame's ground-truth box: " +
+                                 options.input + " has no groundtruth.jsonl");
+      box_tracker = tracker::make_box_tracker(options.method);
+    } else {
+      detector = std::make_unique<tracker::Detector>(options.model.empty() ? default_model_path() : options.model);
+      marker_tracker = std::make_unique<tracker::MarkerTracker>(*detector, tracker_options);
+    }
+    bool box_started = false;
+    // One step of the chosen method on a frame.
+    auto step = [&](const tracker::Frame& frame) {
+      if (marker_tracker) {
+        if (frame.starts_sequence) marker_tracker->reset();
+        return marker_tracker->process(frame.bgr, frame.time_s);
+      }
+      tracker::TrackResult r;
+      const auto start = std::chrono::steady_clock::now();
+      if (frame.starts_sequence) box_started = false;
+      if (!box_started) {
+        // Start on the sequence's first frame with a visible marker.
+        if (frame.truth && frame.truth->bbox_px && frame.truth->visible_fraction > 0.0) {
+          box_tracker->start(frame.bgr, *frame.truth->bbox_px);
+          box_started = true;
+          r.bbox_px = frame.truth->bbox_px;
+        }
+      } else {
+        r.bbox_px = box_tracker->update(frame.bgr);
+      }
+      if (r.bbox_px) {
+        const auto& b = *r.bbox_px;
+        r.center_px = std::array<double, 2>{(b[0] + b[2]) / 2, (b[1] + b[3]) / 2};
+        r.state = tracker::TrackState::kDetected;
+      }
+      r.times.total_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
+      return r;
+    };
     std::unique_ptr<OverlayWriter> overlay;
     if (!options.overlay.empty()) overlay = std::make_unique<OverlayWriter>(options.overlay, options.fps);
 
@@ -123,8 +163,7 @@ int run_track(const TrackOptions& options, tracker::TrackSummary* summary_out) {
     auto read_start = std::chrono::steady_clock::now();
     while (source->next(frame)) {
       read_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - read_start).count();
-      if (frame.starts_sequence) tracker.reset();
-      const tracker::TrackResult r = tracker.process(frame.bgr, frame.time_s);
+      const tracker::TrackResult r = step(frame);
       json line = {{"image", frame.image},
                    {"frame", frame.frame},
                    {"time_s", frame.time_s},
@@ -134,7 +173,7 @@ int run_track(const TrackOptions& options, tracker::TrackSummary* summary_out) {
                    {"bbox_px", optional_json(r.bbox_px)},
                    {"confidence", r.confidence},
                    {"state", tracker::to_string(r.state)},
-                   {"method", options.method + (options.full_frame ? "-full" : "")},
+                   {"method", options.method + (options.full_frame && !box_method ? "-full" : "")},
                    {"full_frame", r.used_full_frame},
                    {"refined", r.refined},
                    {"timing_ms",

@@ -10,6 +10,7 @@ add_library(ldy_tracker
   marker_tracker.cpp
   overlay.cpp
   track_metrics.cpp
+  baseline_trackers.cpp
 )
 target_include_directories(ldy_tracker PUBLIC ${PROJECT_SOURCE_DIR})
 target_include_directories(ldy_tracker SYSTEM PUBLIC ${OpenCV_INCLUDE_DIRS})
