@@ -24,6 +24,12 @@ bool in_wedge(double x, double y) {
 
 double MarkerPattern::albedo(double x, double y) const {
   if (std::abs(x) > 0.5 || std::abs(y) > 0.5) return -1.0;
+  if (tag_.cells > 0) {
+    const int n = tag_.cells;
+    const int column = std::clamp(static_cast<int>((x + 0.5) * n), 0, n - 1);
+    const int row = std::clamp(static_cast<int>((0.5 - y) * n), 0, n - 1);
+    return tag_.white[static_cast<size_t>(row) * n + column] ? inks_.white : inks_.black;
+  }
   const double r2 = x * x + y * y;
   constexpr double kC = MarkerGeometry::kCentreDiscRadius;
   constexpr double kR = MarkerGeometry::kRingOuterRadius;

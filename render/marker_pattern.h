@@ -2,7 +2,20 @@
 // its exact vector description (no bitmap), with area filtering for distance.
 #pragma once
 
+#include <cstdint>
+#include <utility>
+#include <vector>
+
 namespace ldy::render {
+
+// A square fiducial printed on the sheet instead of the landing marker
+// (AprilTag, ArUco): `cells` x `cells` squares covering the whole sheet, row
+// 0 at the top (+y), each white (1) or black (0). The grid includes the
+// tag's white quiet zone; scenes/ builds it from the tag libraries.
+struct TagGrid {
+  int cells = 0;               // 0: the landing marker
+  std::vector<uint8_t> white;  // cells * cells, row-major
+};
 
 // Reflectances of the matte print (linear, 0..1).
 struct MarkerInks {
@@ -26,8 +39,8 @@ class MarkerPattern {
  public:
   // with_wedge = false draws the decoy of the paper's section 4.2.3: the same
   // rings and spokes, no direction wedge.
-  explicit MarkerPattern(const MarkerInks& inks = {}, bool with_wedge = true)
-      : inks_(inks), with_wedge_(with_wedge) {}
+  explicit MarkerPattern(const MarkerInks& inks = {}, bool with_wedge = true, TagGrid tag = {})
+      : inks_(inks), with_wedge_(with_wedge), tag_(std::move(tag)) {}
 
   // Reflectance at sheet coordinates (x, y) in units of W, origin at the sheet
   // centre, x right and y up seen from above. Outside |x|, |y| <= 0.5 returns -1.
@@ -47,6 +60,7 @@ class MarkerPattern {
  private:
   MarkerInks inks_;
   bool with_wedge_ = true;
+  TagGrid tag_;
 };
 
 }  // namespace ldy::render

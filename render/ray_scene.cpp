@@ -35,7 +35,7 @@ double value_noise(double x, double y, uint32_t seed) {
 }  // namespace
 
 RayScene::RayScene(const SceneDescription& description)
-    : description_(description), marker_pattern_(description.marker.inks),
+    : description_(description), marker_pattern_(description.marker.inks, true, description.marker.tag),
       decoy_pattern_(description.marker.inks, false) {
   // No thread count here: Embree would install a process-wide TBB limit. Its
   // BVH builders are deterministic, which tests/render checks across --threads.

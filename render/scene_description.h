@@ -69,6 +69,9 @@ struct MarkerPlacement {
   double yaw_deg = 0.0;     // sheet x axis, CCW from world +x
   double size_m = 1.0;      // sheet width W
   MarkerInks inks;
+  std::string type = "landing";  // landing (marker.md), apriltag (36h11) or aruco (4x4_50)
+  int tag_id = 0;                // for apriltag and aruco
+  TagGrid tag;                   // the printed grid of a tag type (scenes/ fills it)
 };
 
 enum class GroundShape { kPlane, kHeightField };

@@ -172,9 +172,11 @@ int main(int argc, char** argv) {
   track_cmd->add_option("--overlay", track.overlay, "Overlay video (.mp4, .avi) or image folder");
   track_cmd->add_option("--method", track.method,
                         "ldy (Profile Checker v2), ldy-pc1, ldy-nopc; baselines from the first frame's true box: "
-                        "kcf, csrt, mil, tld, medianflow, atm")
+                        "kcf, csrt, mil, tld, medianflow, atm; fiducials (marker type apriltag / aruco): apriltag, aruco")
       ->capture_default_str()
-      ->check(CLI::IsMember({"ldy", "ldy-pc1", "ldy-nopc", "kcf", "csrt", "mil", "tld", "medianflow", "atm"}));
+      ->check(CLI::IsMember(
+          {"ldy", "ldy-pc1", "ldy-nopc", "kcf", "csrt", "mil", "tld", "medianflow", "atm", "apriltag", "aruco"}));
+  track_cmd->add_option("--tag-id", track.tag_id, "apriltag / aruco: the tag id to find")->capture_default_str();
   track_cmd->add_flag("--full-frame", track.full_frame,
                       "Run the full 320x320 network on every frame (no crops around the prediction)");
   track_cmd->add_option("--fps", track.fps, "Frame rate of an image folder")->capture_default_str();

@@ -14,6 +14,7 @@
 #include "annotations/atomic_file.h"
 #include "tracker/baseline_trackers.h"
 #include "tracker/detector.h"
+#include "tracker/fiducial_detectors.h"
 #include "tracker/frame_source.h"
 #include "tracker/marker_tracker.h"
 #include "tracker/overlay.h"
@@ -99,15 +100,16 @@ int run_track(const TrackOptions& options, tracker::TrackSummary* summary_out) {
   try {
     tracker::TrackerOptions tracker_options;
     const bool box_method = tracker::is_box_tracker(options.method);
+    const bool fiducial_method = tracker::is_fiducial_method(options.method);
     if (options.method == "ldy") {
       tracker_options.checker = tracker::CheckerMode::kV2;
     } else if (options.method == "ldy-pc1") {
       tracker_options.checker = tracker::CheckerMode::kV1;
     } else if (options.method == "ldy-nopc") {
       tracker_options.checker = tracker::CheckerMode::kNone;
-    } else if (!box_method) {
-      throw std::invalid_argument("--method must be one of ldy, ldy-pc1, ldy-nopc, kcf, csrt, mil, tld, medianflow, atm;"
-                                  " not '" + options.method + "'");
+    } else if (!box_method && !fiducial_method) {
+      throw std::invalid_argument("--method must be one of ldy, ldy-pc1, ldy-nopc, kcf, csrt, mil, tld, medianflow, atm,"
+                                  " apriltag, aruco; not '" + options.method + "'");
     }
     tracker_options.full_frame_every_frame = options.full_frame;
     if (options.threads < 1) throw std::invalid_argument("--threads must be at least 1");
@@ -116,7 +118,10 @@ int run_track(const TrackOptions& options, tracker::TrackSummary* summary_out) {
     std::unique_ptr<tracker::Detector> detector;
     std::unique_ptr<tracker::MarkerTracker> marker_tracker;
     std::unique_ptr<tracker::BoxTracker> box_tracker;
-    if (box_method) {
+    std::unique_ptr<tracker::FiducialDetector> fiducial;
+    if (fiducial_method) {
+      fiducial = tracker::make_fiducial_detector(options.method, options.threads);
+    } else if (box_method) {
       if (!source->has_truth())
         throw std::runtime_error("--method " + options.method + " starts from the first frame's ground-truth box: " +
                                  options.input + " has no groundtruth.jsonl");
@@ -134,6 +139,16 @@ int run_track(const TrackOptions& options, tracker::TrackSummary* summary_out) {
       }
       tracker::TrackResult r;
       const auto start = std::chrono::steady_clock::now();
+      if (fiducial) {
+        if (const auto d = fiducial->detect(frame.bgr, options.tag_id)) {
+          r.center_px = d->center_px;
+          r.bbox_px = d->bbox_px;
+          r.state = tracker::TrackState::kDetected;
+        }
+        r.times.total_ms =
+            std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
+        return r;
+      }
       if (frame.starts_sequence) box_started = false;
       if (!box_started) {
         // Start on the sequence's first frame with a visible marker.
@@ -173,7 +188,7 @@ int run_track(const TrackOptions& options, tracker::TrackSummary* summary_out) {
                    {"bbox_px", optional_json(r.bbox_px)},
                    {"confidence", r.confidence},
                    {"state", tracker::to_string(r.state)},
-                   {"method", options.method + (options.full_frame && !box_method ? "-full" : "")},
+                   {"method", options.method + (options.full_frame && marker_tracker ? "-full" : "")},
                    {"full_frame", r.used_full_frame},
                    {"refined", r.refined},
                    {"timing_ms",

@@ -17,6 +17,7 @@ struct TrackOptions {
   std::string method = "ldy";   // ldy (Profile Checker v2), ldy-pc1, ldy-nopc
   bool full_frame = false;      // run the full 320 x 320 network on every frame (the paper's plain flow)
   double fps = 30.0;            // frame rate of an image folder
+  int tag_id = 0;               // apriltag and aruco: the tag to find
   int threads = 2;
   bool quiet = false;
 };

@@ -11,7 +11,8 @@ add_library(ldy_tracker
   overlay.cpp
   track_metrics.cpp
   baseline_trackers.cpp
+  fiducial_detectors.cpp
 )
 target_include_directories(ldy_tracker PUBLIC ${PROJECT_SOURCE_DIR})
 target_include_directories(ldy_tracker SYSTEM PUBLIC ${OpenCV_INCLUDE_DIRS})
-target_link_libraries(ldy_tracker PUBLIC ldy_annotations ${OpenCV_LIBS} Eigen3::Eigen)
+target_link_libraries(ldy_tracker PUBLIC ldy_annotations ${OpenCV_LIBS} Eigen3::Eigen PRIVATE apriltag)
