@@ -4,7 +4,7 @@ configure_file(default_scene.h.in ${CMAKE_CURRENT_BINARY_DIR}/generated/tools/de
 set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/scenes/default.yaml)
 
 add_library(ldy_commands render_command.cpp dataset_command.cpp train_command.cpp track_command.cpp
-            eval_command.cpp)
+            eval_command.cpp stress_command.cpp)
 target_compile_definitions(ldy_commands PRIVATE LDY_VERSION="${PROJECT_VERSION}" LDY_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 target_include_directories(ldy_commands PUBLIC ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/generated)
 target_link_libraries(ldy_commands PUBLIC ldy_training ldy_tracker ldy_evaluation ldy_scenes ldy_render ldy_annotations

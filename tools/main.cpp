@@ -6,6 +6,7 @@
 #include "tools/dataset_command.h"
 #include "tools/eval_command.h"
 #include "tools/render_command.h"
+#include "tools/stress_command.h"
 #include "tools/track_command.h"
 #include "tools/train_command.h"
 
@@ -198,6 +199,20 @@ int main(int argc, char** argv) {
                      "Count ground-truth frames without a prediction line as misses (default: an error)");
   eval_cmd->add_flag("--quiet", eval.quiet, "Do not print the tables");
 
+  ldy::tools::StressOptions stress;
+  CLI::App* stress_cmd = app.add_subcommand(
+      "stress", "Render sweeps (altitude 10-120 m, fog, wind, sun, shutter, distractors) and run every method");
+  stress_cmd->add_option("--model", stress.model, "lightDenseYOLO ONNX (default: the shipped model)");
+  stress_cmd->add_option("--out", stress.out_dir, "Report folder: stress.md, stress.json, plots, the frames")
+      ->required();
+  stress_cmd->add_option("--methods", stress.methods, "Methods (default: all)")->delimiter(',');
+  stress_cmd->add_option("--sweeps", stress.sweeps, "altitude, fog, wind, sun, shutter, distractors (default: all)")
+      ->delimiter(',');
+  stress_cmd->add_option("--frames", stress.frames, "Frames per point")->capture_default_str();
+  stress_cmd->add_option("--seed", stress.seed, "Seed of every scene")->capture_default_str();
+  stress_cmd->add_flag("--quick", stress.quick, "Only the two ends of each sweep");
+  stress_cmd->add_flag("--quiet", stress.quiet, "No progress or tables");
+
   CLI11_PARSE(app, argc, argv);
 
   if (render_cmd->parsed()) {
@@ -218,6 +233,7 @@ int main(int argc, char** argv) {
   if (merge_cmd->parsed()) return ldy::tools::run_merge(merge_out, merge_shards, merge_quiet);
   if (validate_cmd->parsed()) return ldy::tools::run_validate(validate_dir);
   if (convert_cmd->parsed()) return ldy::tools::run_convert(convert_dir, convert_format, convert_out);
+  if (stress_cmd->parsed()) return ldy::tools::run_stress(stress);
   if (eval_cmd->parsed()) return ldy::tools::run_eval(eval);
   if (track_cmd->parsed()) return ldy::tools::run_track(track);
   if (train_cmd->parsed()) return ldy::tools::run_train_command(train);

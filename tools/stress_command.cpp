@@ -1,0 +1,257 @@
+#include "tools/stress_command.h"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <map>
+#include <sstream>
+
+#include <nlohmann/json.hpp>
+
+#include "annotations/atomic_file.h"
+#include "evaluation/metrics.h"
+#include "evaluation/plot.h"
+#include "tools/render_command.h"
+#include "tools/track_command.h"
+
+namespace ldy::tools {
+
+namespace fs = std::filesystem;
+using json = nlohmann::json;
+
+namespace {
+
+struct Point {
+  double value = 0;       // the swept quantity, in the sweep's unit
+  std::string label;      // folder name
+  std::string marker = "landing";
+  // Scene fields that differ from the base.
+  double altitude_m = 20;
+  double fog_m = 0, wind_mps = 0, shutter_s = 0;
+  std::string local_time = "14:00";
+  int distractors = 0;
+};
+
+struct Sweep {
+  std::string name, unit;
+  std::vector<Point> points;
+};
+
+std::string fixed(double v, int digits) {
+  std::ostringstream s;
+  s.setf(std::ios::fixed);
+  s.precision(digits);
+  s << v;
+  return s.str();
+}
+
+std::vector<Sweep> make_sweeps(const StressOptions& o) {
+  std::vector<Sweep> sweeps;
+  auto keep = [&](std::vector<double> values) {
+    if (o.quick && values.size() > 2) values = {values.front(), values.back()};
+    return values;
+  };
+  for (const std::string& name : o.sweeps) {
+    Sweep s{name, "", {}};
+    if (name == "altitude") {
+      s.unit = "m";
+      for (double a : keep({10, 20, 30, 40, 50, 60, 70, 80, 90, 100, 110, 120}))
+        for (const char* marker : {"landing", "apriltag", "aruco"}) {
+          Point p;
+          p.value = a, p.altitude_m = a, p.marker = marker, p.label = fixed(a, 0) + "m-" + marker;
+          s.points.push_back(p);
+        }
+    } else if (name == "fog") {
+      s.unit = "m visibility (0: clear)";
+      for (double v : keep({0, 2000, 1000, 500, 250, 125})) {
+        Point p;
+        p.value = v, p.fog_m = v, p.altitude_m = 30, p.label = fixed(v, 0) + "m";
+        s.points.push_back(p);
+      }
+    } else if (name == "wind") {
+      s.unit = "m/s";
+      for (double v : keep({0, 3, 6, 9})) {
+        Point p;
+        p.value = v, p.wind_mps = v, p.label = fixed(v, 0) + "mps";
+        s.points.push_back(p);
+      }
+    } else if (name == "sun") {
+      s.unit = "local time (sun elevation in the report)";
+      const std::vector<std::string> times = {"12:30", "15:30", "17:00", "18:00", "18:30"};
+      for (double i : keep({0, 1, 2, 3, 4})) {
+        Point p;
+        p.local_time = times[static_cast<size_t>(i)], p.value = i, p.label = p.local_time.substr(0, 2) + p.local_time.substr(3);
+        s.points.push_back(p);
+      }
+    } else if (name == "shutter") {
+      s.unit = "s";
+      for (double v : keep({1.0 / 1000, 1.0 / 250, 1.0 / 60, 1.0 / 30, 1.0 / 15})) {
+        Point p;
+        p.value = v, p.shutter_s = v, p.wind_mps = 4, p.label = "1_" + fixed(1.0 / v, 0);
+        s.points.push_back(p);
+      }
+    } else if (name == "distractors") {
+      s.unit = "targets";
+      for (double v : keep({0, 2, 4, 8})) {
+        Point p;
+        p.value = v, p.distractors = static_cast<int>(v), p.label = fixed(v, 0);
+        s.points.push_back(p);
+      }
+    } else {
+      throw std::invalid_argument("unknown sweep '" + name + "' (altitude, fog, wind, sun, shutter, distractors)");
+    }
+    sweeps.push_back(s);
+  }
+  return sweeps;
+}
+
+// A short stretch of descent at the point's altitude (frames at 30 fps).
+std::string scene_yaml(const Point& p, const std::string& sweep, unsigned seed, int frames) {
+  const double speed = 1.5, drop = speed * (frames - 1) / 30.0;
+  std::ostringstream y;
+  y << "name: stress-" << sweep << "-" << p.label << "\nseed: " << seed << "\n";
+  y << "trajectory: {start_altitude_m: " << p.altitude_m << ", end_altitude_m: " << p.altitude_m - drop + 1e-6
+    << ", descent_speed_mps: " << speed << ", offset_start_m: [1.5, -1], offset_end_m: [1.4, -0.9], yaw_deg: 30"
+    << (p.shutter_s > 0 ? ", velocity_mps: [2, 0]" : "") << "}\n";
+  y << "marker: {type: " << p.marker << ", yaw_deg: 50}\n";
+  y << "ground: {texture: concrete}\n";
+  y << "lighting: {local_time: \"" << p.local_time << "\", date: \"2017-09-20\"}\n";
+  if (p.wind_mps > 0) y << "wind: {mean_mps: " << p.wind_mps << ", direction_deg: 70}\n";
+  if (p.shutter_s > 0) y << "exposure: {mode: key, shutter_s: " << p.shutter_s << "}\n";
+  if (p.fog_m > 0) y << "atmosphere: {fog_visibility_m: " << p.fog_m << "}\n";
+  if (p.distractors > 0)
+    y << "distractors: {decoys: " << p.distractors / 2 << ", discs: " << p.distractors - p.distractors / 2
+      << ", area_radius_m: 6}\n";
+  return y.str();
+}
+
+bool method_runs_on(const std::string& method, const std::string& marker) {
+  if (method == "apriltag" || method == "aruco") return marker == method;
+  return marker == "landing";
+}
+
+}  // namespace
+
+int run_stress(const StressOptions& options) {
+  try {
+    if (options.out_dir.empty()) throw std::invalid_argument("--out is required");
+    if (options.frames < 2) throw std::invalid_argument("--frames must be at least 2");
+    const auto sweeps = make_sweeps(options);
+    const fs::path out(options.out_dir);
+    fs::create_directories(out);
+    json report = {{"seed", options.seed}, {"frames_per_point", options.frames}, {"sweeps", json::object()}};
+    std::string md = "# ldy stress\n\nEach point: " + std::to_string(options.frames) +
+                     " frames of a slow descent (1.5 m/s) at 30 fps, seed " + std::to_string(options.seed) +
+                     "; every method on the same frames. Recall: output box with IoU > 0.5; CLE: mean centre "
+                     "error (px) on frames with an output.\n";
+    for (const Sweep& sweep : sweeps) {
+      // method -> value -> (recall, cle, sun elevation)
+      std::map<std::string, std::map<double, std::pair<double, double>>> results;
+      std::map<double, double> sun_elevation;
+      for (const Point& p : sweep.points) {
+        const fs::path dir = out / "sweeps" / sweep.name / p.label;
+        fs::create_directories(dir);
+        const std::string scene_path = (dir / "scene.yaml").string();
+        annotations::write_text_atomically(scene_path, scene_yaml(p, sweep.name, options.seed, options.frames));
+        RenderOptions render;
+        render.scene_path = scene_path;
+        render.out_dir = (dir / "frames").string();
+        render.overwrite = true;
+        render.quiet = true;
+        if (run_render(render) != 0) throw std::runtime_error(scene_path + ": rendering failed");
+        const auto truth = annotations::read_records((dir / "frames" / "groundtruth.jsonl").string());
+        if (!truth.empty() && truth.front().sun_elevation_deg) sun_elevation[p.value] = *truth.front().sun_elevation_deg;
+        for (const std::string& method : options.methods) {
+          if (!method_runs_on(method, p.marker)) continue;
+          TrackOptions track;
+          track.model = options.model;
+          track.input = render.out_dir;
+          track.out = (dir / (method + ".jsonl")).string();
+          track.method = method;
+          track.quiet = true;
+          if (run_track(track) != 0) throw std::runtime_error("ldy track --method " + method + " failed on " + render.out_dir);
+          const auto m = evaluation::evaluate(method, truth, evaluation::read_predictions(track.out), false, track.out);
+          const auto& all = m.groups.at("all");
+          results[method][p.value] = {all.recall(4), evaluation::mean_of(all.center_errors_px)};
+        }
+        if (!options.quiet) std::printf("ldy stress: %s %s done\n", sweep.name.c_str(), p.label.c_str());
+      }
+      // Tables, JSON, plots.
+      std::vector<double> values;
+      for (const auto& [_, by_value] : results)
+        for (const auto& [v, __] : by_value)
+          if (std::find(values.begin(), values.end(), v) == values.end()) values.push_back(v);
+      std::sort(values.begin(), values.end());
+      auto column = [&](double v) {
+        if (sweep.name == "sun") return (sun_elevation.count(v) ? fixed(sun_elevation[v], 1) : "?") + "°";
+        if (sweep.name == "shutter") return "1/" + fixed(1.0 / v, 0);
+        if (sweep.name == "fog" && v == 0) return std::string("clear");
+        return fixed(v, 0);
+      };
+      md += "\n## " + sweep.name + " (" + sweep.unit + ")\n\n| method |";
+      for (double v : values) md += " " + column(v) + " |";
+      md += "\n|---|";
+      for (size_t i = 0; i < values.size(); ++i) md += "---|";
+      md += "\n";
+      evaluation::LinePlot recall_plot{"Recall (IoU > 0.5) along the " + sweep.name + " sweep", sweep.name + " (" + sweep.unit + ")",
+                                       "recall", {}, values.front(), values.back(), 0, 1};
+      evaluation::LinePlot cle_plot{"Mean centre error along the " + sweep.name + " sweep", sweep.name + " (" + sweep.unit + ")",
+                                    "mean CLE (px)", {}, values.front(), values.back(), 0, 1};
+      if (sweep.name == "sun") {
+        recall_plot.x_label = cle_plot.x_label = "point (sun elevation in the table)";
+      }
+      json sweep_json = json::object();
+      for (const auto& [method, by_value] : results) {
+        md += "| " + method + " |";
+        evaluation::Series r{method, {}, {}}, c{method, {}, {}};
+        for (double v : values) {
+          const auto it = by_value.find(v);
+          if (it == by_value.end()) {
+            md += " |";
+            continue;
+          }
+          const auto [recall, cle] = it->second;
+          md += " " + fixed(recall, 2) + " / " + (std::isfinite(cle) ? fixed(cle, 1) : std::string("–")) + " |";
+          r.x.push_back(v), r.y.push_back(recall);
+          c.x.push_back(v), c.y.push_back(cle);
+          if (std::isfinite(cle)) cle_plot.y_max = std::max(cle_plot.y_max, std::min(1.1 * cle, 200.0));
+          sweep_json[method].push_back({{"value", v}, {"recall", recall}, {"cle_px", std::isfinite(cle) ? json(cle) : json(nullptr)}});
+        }
+        md += "\n";
+        recall_plot.series.push_back(r);
+        cle_plot.series.push_back(c);
+      }
+      md += "\nCells: recall / mean CLE (px).\n";
+      if (sweep.name == "altitude") {
+        md += "\nBreaking points: the lowest altitude where recall falls below 0.9 and below 0.5 (– : never, up to " +
+              fixed(values.back(), 0) + " m).\n\n| method | recall < 0.9 | recall < 0.5 | highest altitude found (recall ≥ 0.5) | its CLE (px) |\n|---|---|---|---|---|\n";
+        for (const auto& [method, by_value] : results) {
+          std::string below90 = "–", below50 = "–", highest = "–", highest_cle = "–";
+          for (const auto& [v, rc] : by_value) {
+            if (rc.first < 0.9 && below90 == "–") below90 = fixed(v, 0) + " m";
+            if (rc.first < 0.5 && below50 == "–") below50 = fixed(v, 0) + " m";
+            if (rc.first >= 0.5) highest = fixed(v, 0) + " m", highest_cle = std::isfinite(rc.second) ? fixed(rc.second, 2) : "–";
+          }
+          md += "| " + method + " | " + below90 + " | " + below50 + " | " + highest + " | " + highest_cle + " |\n";
+          report["breaking_points"][method] = {{"recall_below_0.9", below90}, {"recall_below_0.5", below50},
+                                               {"highest_found", highest}};
+        }
+      }
+      md += "\n![recall](" + sweep.name + "_recall.png)\n![CLE](" + sweep.name + "_cle.png)\n";
+      evaluation::write_plot(recall_plot, (out / (sweep.name + "_recall.png")).string());
+      evaluation::write_plot(cle_plot, (out / (sweep.name + "_cle.png")).string());
+      report["sweeps"][sweep.name] = sweep_json;
+    }
+    annotations::write_text_atomically((out / "stress.json").string(), report.dump(2) + "\n");
+    annotations::write_text_atomically((out / "stress.md").string(), md);
+    if (!options.quiet) std::printf("%s\nldy stress: wrote %s\n", md.c_str(), options.out_dir.c_str());
+    return 0;
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "ldy stress: error: %s\n", e.what());
+    return 1;
+  }
+}
+
+}  // namespace ldy::tools
