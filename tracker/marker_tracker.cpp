@@ -59,15 +59,15 @@ TrackResult MarkerTracker::process(const cv::Mat& bgr, double time_s) {
   cv::Rect window(0, 0, bgr.cols, bgr.rows);
   int input_size = options_.acquire_size;
   if (tracking) {
-    const double side = std::max<double>(options_.min_crop_px,
-                                         options_.crop_factor * kalman_.size() + 4.0 * kalman_.centre_sigma_px());
-    if (side < 0.9 * std::min(bgr.cols, bgr.rows)) {
-      const Eigen::Vector2d c = kalman_.centre();
-      const int s = static_cast<int>(std::lround(side));
-      window = cv::Rect(static_cast<int>(std::lround(c.x() + 0.5 - s / 2.0)),
-                        static_cast<int>(std::lround(c.y() + 0.5 - s / 2.0)), s, s);
-      input_size = options_.crop_size;
-    }
+    // A square around the prediction (padded where it leaves the frame, as
+    // in training), at most the frame's longer side.
+    const double side = std::clamp<double>(options_.crop_factor * kalman_.size() + 4.0 * kalman_.centre_sigma_px(),
+                                           options_.min_crop_px, std::max(bgr.cols, bgr.rows));
+    const Eigen::Vector2d c = kalman_.centre();
+    const int s = static_cast<int>(std::lround(side));
+    window = cv::Rect(static_cast<int>(std::lround(c.x() + 0.5 - s / 2.0)),
+                      static_cast<int>(std::lround(c.y() + 0.5 - s / 2.0)), s, s);
+    input_size = options_.crop_size;
   }
   result.used_full_frame = input_size == options_.acquire_size;
 
