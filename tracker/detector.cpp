@@ -59,10 +59,12 @@ cv::Mat Detector::forward(const cv::Mat& blob) {
   return output;
 }
 
-std::vector<ImageDetection> Detector::detect(const cv::Mat& image, const cv::Rect& window, int input_size) {
+std::vector<ImageDetection> Detector::detect(const cv::Mat& image, const cv::Rect& window, int input_size,
+                                             double min_confidence) {
   const cv::Mat output = forward(network_blob(image, window, input_size, impl_->spec.gray_input));
   const int grid = input_size / NetworkSpec::kStride;
-  const auto sorted = decode_yolo(output.ptr<float>(), grid, grid, impl_->spec, impl_->options.min_confidence);
+  const auto sorted = decode_yolo(output.ptr<float>(), grid, grid, impl_->spec,
+                                  min_confidence >= 0.0 ? min_confidence : impl_->options.min_confidence);
   std::vector<ImageDetection> detections;
   for (const Detection& d : non_max_suppression(sorted, impl_->options.nms_iou))
     detections.push_back({image_box_from_input(d.box, window, input_size), d.confidence});

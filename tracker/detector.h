@@ -40,8 +40,10 @@ class Detector {
   cv::Mat forward(const cv::Mat& blob);
 
   // Detections in `window` of `image` (8-bit BGR), the window resized to
-  // input_size x input_size; highest confidence first, after NMS.
-  std::vector<ImageDetection> detect(const cv::Mat& image, const cv::Rect& window, int input_size);
+  // input_size x input_size; highest confidence first, after NMS. A negative
+  // min_confidence uses the options'.
+  std::vector<ImageDetection> detect(const cv::Mat& image, const cv::Rect& window, int input_size,
+                                     double min_confidence = -1.0);
 
  private:
   struct Impl;

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <optional>
 
 #include <opencv2/core.hpp>
 
@@ -71,26 +72,56 @@ TrackResult MarkerTracker::process(const cv::Mat& bgr, double time_s) {
   }
   result.used_full_frame = input_size == options_.acquire_size;
 
-  t = Clock::now();
-  const std::vector<ImageDetection> detections = detector_.detect(bgr, window, input_size);
-  result.times.detect_ms = ms_since(t);
+  // A square crop of side max(min_crop, crop_factor x size) around a centre.
+  auto crop_around = [&](const Eigen::Vector2d& c, double size) {
+    const double side = std::clamp<double>(options_.crop_factor * size, options_.min_crop_px,
+                                           std::max(bgr.cols, bgr.rows));
+    const int s = static_cast<int>(std::lround(side));
+    return cv::Rect(static_cast<int>(std::lround(c.x() + 0.5 - s / 2.0)),
+                    static_cast<int>(std::lround(c.y() + 0.5 - s / 2.0)), s, s);
+  };
+  auto centre_of = [](const ImageDetection& d) {
+    return Eigen::Vector2d((d.bbox_px[0] + d.bbox_px[2]) / 2, (d.bbox_px[1] + d.bbox_px[3]) / 2);
+  };
 
-  // The best detection that passes the gate (or, acquiring, the threshold).
-  const ImageDetection* chosen = nullptr;
-  for (const ImageDetection& d : detections) {
-    const Eigen::Vector2d centre((d.bbox_px[0] + d.bbox_px[2]) / 2, (d.bbox_px[1] + d.bbox_px[3]) / 2);
-    if (kalman_.initialised()) {
-      if (d.confidence < options_.track_confidence) break;  // sorted by confidence
-      const bool near = (centre - kalman_.centre()).norm() <= options_.gate_min_px ||
-                        kalman_.centre_distance2(centre, options_.kalman.measurement_px + 0.05 * kalman_.size()) <=
-                            options_.gate_chi2;
-      if (!near) continue;
-    } else if (d.confidence < options_.acquire_confidence) {
+  t = Clock::now();
+  std::optional<ImageDetection> chosen_detection;
+  if (tracking || options_.full_frame_every_frame) {
+    const std::vector<ImageDetection> detections = detector_.detect(bgr, window, input_size);
+    // The best detection that passes the gate (the plain flow: the best one).
+    for (const ImageDetection& d : detections) {
+      if (kalman_.initialised()) {
+        if (d.confidence < options_.track_confidence) break;  // sorted by confidence
+        const Eigen::Vector2d centre = centre_of(d);
+        const bool near = (centre - kalman_.centre()).norm() <= options_.gate_min_px ||
+                          kalman_.centre_distance2(centre, options_.kalman.measurement_px + 0.05 * kalman_.size()) <=
+                              options_.gate_chi2;
+        if (!near) continue;
+      } else if (d.confidence < options_.acquire_confidence) {
+        break;
+      }
+      chosen_detection = d;
       break;
     }
-    chosen = &d;
-    break;
+  } else {
+    // Acquire: the full frame's best candidates, each verified on a crop.
+    const std::vector<ImageDetection> candidates =
+        detector_.detect(bgr, window, input_size, options_.candidate_confidence);
+    double best = options_.acquire_confidence;
+    for (int k = 0; k < std::min<int>(options_.acquire_candidates, static_cast<int>(candidates.size())); ++k) {
+      const ImageDetection& c = candidates[k];
+      const double size = 0.5 * ((c.bbox_px[2] - c.bbox_px[0]) + (c.bbox_px[3] - c.bbox_px[1]));
+      const cv::Rect crop = crop_around(centre_of(c), size);
+      for (const ImageDetection& v : detector_.detect(bgr, crop, options_.crop_size)) {
+        // The verified box must be the candidate, not a neighbour in its crop.
+        if ((centre_of(v) - centre_of(c)).norm() > std::max(8.0, size)) continue;
+        if (v.confidence > best) best = v.confidence, chosen_detection = v;
+        break;
+      }
+    }
   }
+  result.times.detect_ms = ms_since(t);
+  const ImageDetection* chosen = chosen_detection ? &*chosen_detection : nullptr;
 
   if (chosen) {
     const auto& b = chosen->bbox_px;

@@ -3,7 +3,9 @@
 // for 30 fps on two cores by the Kalman prediction: while a track is held,
 // the detector runs on a crop around the predicted marker at native
 // resolution (a small input); the full frame, resized to 320 x 320 as in the
-// paper, is used only to acquire or reacquire.
+// paper, is used only to acquire or reacquire. Acquiring, its best few boxes
+// (even weak ones: a marker at 50 m is 3 x 6 px there) are each verified on
+// a crop at native resolution, and the best verified one starts the track.
 #pragma once
 
 #include <array>
@@ -25,7 +27,9 @@ struct TrackerOptions {
   int crop_size = 128;              // input of the crop around the prediction
   double crop_factor = 3.0;         // crop side / predicted marker size
   int min_crop_px = 96;             // smallest crop side, px of the frame
-  double acquire_confidence = 0.2;  // to start a track from the full frame
+  double acquire_confidence = 0.2;  // to start a track (the best candidate's crop confidence)
+  double candidate_confidence = 0.01;  // full-frame boxes kept as acquisition candidates
+  int acquire_candidates = 4;       // how many are verified on a native-resolution crop
   double track_confidence = 0.05;   // to keep it from a crop
   double gate_chi2 = 13.8;          // 99.9 % of a 2-D Gaussian
   double gate_min_px = 6.0;         // never gate tighter than this

@@ -7,3 +7,4 @@ marker: {yaw_deg: 10}
 ground: {texture: asphalt}
 lighting: {time_of_day: afternoon, date: "2017-01-16", cloud_cover: 0.8}
 wind: {mean_mps: 2, direction_deg: 100}
+exposure: {mode: auto}            # the Phantom 4's auto shutter and ISO, as the paper's camera

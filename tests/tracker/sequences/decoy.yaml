@@ -10,3 +10,4 @@ lighting: {time_of_day: afternoon}
 decals:
   - {kind: decoy, x_m: -3.0, y_m: 0.5, radius_m: 0.5, yaw_deg: 45}
   - {kind: disc, x_m: 2.5, y_m: 2.5, radius_m: 0.5}
+exposure: {mode: auto}            # the Phantom 4's auto shutter and ISO, as the paper's camera

@@ -6,3 +6,4 @@ marker: {yaw_deg: 70}
 ground: {texture: concrete}
 lighting: {time_of_day: afternoon, date: "2017-07-14"}
 wind: {mean_mps: 2, direction_deg: 40}
+exposure: {mode: auto}            # the Phantom 4's auto shutter and ISO, as the paper's camera

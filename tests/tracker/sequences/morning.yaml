@@ -6,3 +6,4 @@ marker: {yaw_deg: 300}
 ground: {texture: grass}
 lighting: {time_of_day: morning, date: "2017-10-02"}
 
+exposure: {mode: auto}            # the Phantom 4's auto shutter and ISO, as the paper's camera

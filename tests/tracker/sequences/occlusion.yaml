@@ -9,3 +9,4 @@ ground: {texture: asphalt}
 lighting: {time_of_day: afternoon}
 boxes:
   - {x_m: 1.5, y_m: 0, size_m: [1.2, 1.6, 4.0], albedo: [0.45, 0.4, 0.35]}
+exposure: {mode: auto}            # the Phantom 4's auto shutter and ISO, as the paper's camera
