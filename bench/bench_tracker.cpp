@@ -6,8 +6,9 @@
 //   DNN at S x S, 2 threads: ms per frame (issue 5 asks for 320).
 // BM_TrainStep/S: one libtorch SGD step of the full network on a batch of 8
 //   at S x S, 2 threads: images per second (issue 5 asks for 160 and 320).
-// BM_Track/full_frame: ldy track end to end on a 1280 x 720 MP4 of the
-//   default descent (decode, track, JSON): frames per second, with crops
+// BM_Track/full_frame: ldy track end to end on a 1280 x 720 MP4 of the whole
+//   default descent (246 frames, 50 m to 1 m; decode, track, JSON): frames
+//   per second, with crops
 //   around the Kalman prediction (0) or the full network on every frame (1).
 //   Uses the shipped model; skipped when models/lightdenseyolo.onnx is absent.
 #include <filesystem>
@@ -82,7 +83,6 @@ const std::string& descent_video() {
     fs::remove_all(dir);
     tools::RenderOptions render;
     render.out_dir = (dir / "frames").string();
-    render.frames = 150;
     render.video_path = (dir / "descent.mp4").string();
     render.quiet = true;
     if (tools::run_render(render) != 0) throw std::runtime_error("cannot render the benchmark descent");
