@@ -1,13 +1,20 @@
 include(GoogleTest)
 
 # One test program per library, named after the folder it checks.
+# ldy_test(name [SERIAL] sources...): SERIAL tests run alone.
 function(ldy_test name)
-  add_executable(${name} ${ARGN})
+  cmake_parse_arguments(ARG "SERIAL" "" "" ${ARGN})
+  add_executable(${name} ${ARG_UNPARSED_ARGUMENTS})
   target_link_libraries(${name} PRIVATE ldy_commands ldy_scenes ldy_render ldy_annotations
                         GTest::gtest_main TBB::tbb OpenImageIO::OpenImageIO)
   target_include_directories(${name} PRIVATE ${PROJECT_SOURCE_DIR})
   target_compile_definitions(${name} PRIVATE LDY_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
-  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
+  if(ARG_SERIAL)
+    gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60
+                         PROPERTIES TIMEOUT 1200 RUN_SERIAL TRUE ENVIRONMENT OMP_WAIT_POLICY=PASSIVE)
+  else()
+    gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
+  endif()
 endfunction()
 
 ldy_test(test_annotations annotations/frame_record_test.cpp annotations/voc_test.cpp
@@ -31,17 +38,8 @@ add_dependencies(test_tools ldy)
 # GCC 12 warns inside its own AVX-512 headers when Eigen's QR is inlined with -march=native.
 set_source_files_properties(render/image_measure.cpp PROPERTIES COMPILE_OPTIONS -Wno-maybe-uninitialized)
 # libtorch's OpenMP threads spin while they wait: beside another busy test
-# process on 2 cores the training test slows ten-fold. Run it alone.
-function(ldy_serial_test name)
-  add_executable(${name} ${ARGN})
-  target_link_libraries(${name} PRIVATE ldy_commands ldy_scenes ldy_render ldy_annotations
-                        GTest::gtest_main TBB::tbb OpenImageIO::OpenImageIO)
-  target_include_directories(${name} PRIVATE ${PROJECT_SOURCE_DIR})
-  target_compile_definitions(${name} PRIVATE LDY_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
-  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60
-                       PROPERTIES TIMEOUT 1200 RUN_SERIAL TRUE ENVIRONMENT OMP_WAIT_POLICY=PASSIVE)
-endfunction()
-ldy_serial_test(test_training training/onnx_export_test.cpp training/training_test.cpp)
+# process on 2 cores the training test slows ten-fold. It runs alone.
+ldy_test(test_training SERIAL training/onnx_export_test.cpp training/training_test.cpp)
 target_link_libraries(test_training PRIVATE ldy_training)
 ldy_test(test_tracker tracker/profile_checker_test.cpp tracker/kalman_test.cpp tracker/inputs_test.cpp
          tracker/sequence_test.cpp tracker/fiducial_test.cpp render/image_measure.cpp)
