@@ -52,8 +52,6 @@ void BM_DetectorForward(benchmark::State& state) {
   cv::randu(blob, 0.0f, 1.0f);
   detector.forward(blob);  // warm-up: OpenCV allocates on the first call
   for (auto _ : state) benchmark::DoNotOptimize(detector.forward(blob));
-  state.counters["ms_per_frame"] = benchmark::Counter(1e-3, benchmark::Counter::kIsIterationInvariantRate |
-                                                                benchmark::Counter::kInvert);
 }
 BENCHMARK(BM_DetectorForward)->Arg(320)->Arg(160)->Arg(128)->Arg(96)->Unit(benchmark::kMillisecond)->UseRealTime();
 

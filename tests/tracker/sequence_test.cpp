@@ -82,12 +82,16 @@ TEST_P(TrackedSequence, MeetsTheShippedModelsFigures) {
 // Thresholds: see the header comment. Measured figures in the comments.
 INSTANTIATE_TEST_SUITE_P(
     Sequences, TrackedSequence,
-    ::testing::Values(Expectation{"far", 0.0, 1e9, -1, 0},        // FIGURES_FAR
-                      Expectation{"close", 0.0, 1e9, 1e9, 0},     // FIGURES_CLOSE
-                      Expectation{"morning", 0.0, 1e9, -1, 0},    // FIGURES_MORNING
-                      Expectation{"afternoon", 0.0, 1e9, -1, 0},  // FIGURES_AFTERNOON
-                      Expectation{"evening", 0.0, 1e9, -1, 0},    // FIGURES_EVENING
-                      Expectation{"wind", 0.0, 1e9, -1, 0}),      // FIGURES_WIND
+    // Measured with models/lightdenseyolo.onnx (step 1875), this machine:
+    //   far        recall 0.871, CLE mean 1.01 px
+    //   close      recall 1.000, CLE mean 3.22 px, direction median 0.02 deg, known on 35 % of frames
+    //   morning    recall 1.000, CLE mean 1.40 px
+    //   afternoon  recall 0.968, CLE mean 1.70 px
+    //   evening    recall 1.000, CLE mean 1.46 px
+    //   wind       recall 1.000, CLE mean 2.29 px
+    ::testing::Values(Expectation{"far", 0.75, 2.0, -1, 0}, Expectation{"close", 0.9, 5.0, 3.0, 0.25},
+                      Expectation{"morning", 0.9, 2.5, -1, 0}, Expectation{"afternoon", 0.85, 3.0, -1, 0},
+                      Expectation{"evening", 0.9, 2.5, -1, 0}, Expectation{"wind", 0.9, 3.5, -1, 0}),
     [](const ::testing::TestParamInfo<Expectation>& info) { return std::string(info.param.sequence); });
 
 TEST(TrackedSequence, TheDecoyNeverCapturesTheTrack) {
@@ -99,8 +103,9 @@ TEST(TrackedSequence, TheDecoyNeverCapturesTheTrack) {
     const auto c = t.lines[i]["center_px"].get<std::array<double, 2>>();
     worst = std::max(worst, std::hypot(c[0] - (*t.truth[i].center_px)[0], c[1] - (*t.truth[i].center_px)[1]));
   }
-  EXPECT_LT(worst, 1e9);  // FIGURES_DECOY
-  EXPECT_GE(t.summary.recall(), 0.0);
+  if (std::getenv("LDY_PRINT_FIGURES")) std::printf("[figures] decoy: worst centre error %.2f px\n", worst);
+  EXPECT_LT(worst, 10.0);               // measured 2.55 px
+  EXPECT_GE(t.summary.recall(), 0.9);   // measured 1.000
 }
 
 TEST(TrackedSequence, APredictedTrackBridgesAShortFullOcclusionAndReacquires) {
@@ -118,10 +123,13 @@ TEST(TrackedSequence, APredictedTrackBridgesAShortFullOcclusionAndReacquires) {
       if (t.lines[i]["state"] == "detected") ++found_after;
     }
   }
+  if (std::getenv("LDY_PRINT_FIGURES"))
+    std::printf("[figures] occlusion: predicted on %d of %d hidden frames, detected on %d of %d after\n",
+                predicted_while_hidden, hidden, found_after, visible_after);
   ASSERT_GT(hidden, 10);
   ASSERT_GT(visible_after, 3);
-  EXPECT_GE(static_cast<double>(predicted_while_hidden) / hidden, 0.0);  // FIGURES_OCCLUSION_PREDICTED
-  EXPECT_GE(static_cast<double>(found_after) / visible_after, 0.0);      // FIGURES_OCCLUSION_REACQUIRED
+  EXPECT_GE(static_cast<double>(predicted_while_hidden) / hidden, 0.9);  // measured 17 of 17
+  EXPECT_GE(static_cast<double>(found_after) / visible_after, 0.75);     // measured 4 of 4
 }
 
 }  // namespace
