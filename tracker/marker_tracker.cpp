@@ -56,7 +56,10 @@ TrackResult MarkerTracker::process(const cv::Mat& bgr, double time_s) {
   result.times.kalman_ms += ms_since(t);
 
   // Where to look: a crop around the prediction while a track is held.
-  const bool tracking = kalman_.initialised() && !options_.full_frame_every_frame;
+  // After a few frames without a detection the prediction may have drifted
+  // (a bad measurement corrupts the velocity): search the whole frame again.
+  const bool searching = kalman_.initialised() && predicted_frames_ >= options_.search_after_frames;
+  const bool tracking = kalman_.initialised() && !options_.full_frame_every_frame && !searching;
   cv::Rect window(0, 0, bgr.cols, bgr.rows);
   int input_size = options_.acquire_size;
   if (tracking) {
@@ -107,7 +110,10 @@ TrackResult MarkerTracker::process(const cv::Mat& bgr, double time_s) {
     // Acquire: the full frame's best candidates, each verified on a crop.
     const std::vector<ImageDetection> candidates =
         detector_.detect(bgr, window, input_size, options_.candidate_confidence);
-    double best = options_.acquire_confidence;
+    // A decoy (the rings without the wedge) can look as confident as the
+    // marker: where a box is large enough to show it, the direction wedge
+    // found by Profile Checker v2 outranks any confidence.
+    double best = -1.0;
     for (int k = 0; k < std::min<int>(options_.acquire_candidates, static_cast<int>(candidates.size())); ++k) {
       const ImageDetection& c = candidates[k];
       const double size = 0.5 * ((c.bbox_px[2] - c.bbox_px[0]) + (c.bbox_px[3] - c.bbox_px[1]));
@@ -115,7 +121,16 @@ TrackResult MarkerTracker::process(const cv::Mat& bgr, double time_s) {
       for (const ImageDetection& v : detector_.detect(bgr, crop, options_.crop_size)) {
         // The verified box must be the candidate, not a neighbour in its crop.
         if ((centre_of(v) - centre_of(c)).norm() > std::max(8.0, size)) continue;
-        if (v.confidence > best) best = v.confidence, chosen_detection = v;
+        if (v.confidence < options_.acquire_confidence) break;
+        double score = v.confidence;
+        const auto& b = v.bbox_px;
+        if (b[2] - b[0] >= options_.wedge_check_px && b[3] - b[1] >= options_.wedge_check_px) {
+          const double margin = 0.15 * std::max(b[2] - b[0], b[3] - b[1]);
+          const cv::Rect region(static_cast<int>(b[0] - margin), static_cast<int>(b[1] - margin),
+                                static_cast<int>(b[2] - b[0] + 2 * margin), static_cast<int>(b[3] - b[1] + 2 * margin));
+          if (profile_checker_v2(gray_mean(bgr, region), b).direction_deg) score += 1.0;
+        }
+        if (score > best) best = score, chosen_detection = v;
         break;
       }
     }
@@ -123,6 +138,7 @@ TrackResult MarkerTracker::process(const cv::Mat& bgr, double time_s) {
   result.times.detect_ms = ms_since(t);
   const ImageDetection* chosen = chosen_detection ? &*chosen_detection : nullptr;
 
+  if (chosen && searching && !options_.full_frame_every_frame) kalman_.reset();  // a fresh start where it was found
   if (chosen) {
     const auto& b = chosen->bbox_px;
     Eigen::Vector2d centre((b[0] + b[2]) / 2, (b[1] + b[3]) / 2);
@@ -141,7 +157,12 @@ TrackResult MarkerTracker::process(const cv::Mat& bgr, double time_s) {
       const ProfileResult profile =
           options_.checker == CheckerMode::kV2 ? profile_checker_v2(gray, b) : profile_checker_v1(gray, b);
       result.times.profile_ms = ms_since(t);
-      if (profile.found) {
+      // A refined centre far from the box centre is a misfit (clutter, fog):
+      // keep the box's.
+      const bool plausible =
+          profile.found && std::hypot(profile.center_px[0] - centre.x(), profile.center_px[1] - centre.y()) <
+                               0.15 * std::max(b[2] - b[0], b[3] - b[1]);
+      if (plausible) {
         centre = {profile.center_px[0], profile.center_px[1]};
         noise = options_.checker == CheckerMode::kV2 ? options_.kalman.refined_measurement_px : noise;
         result.refined = true;

@@ -29,11 +29,13 @@ struct TrackerOptions {
   int min_crop_px = 96;             // smallest crop side, px of the frame
   double acquire_confidence = 0.2;  // to start a track (the best candidate's crop confidence)
   double candidate_confidence = 0.01;  // full-frame boxes kept as acquisition candidates
-  int acquire_candidates = 4;       // how many are verified on a native-resolution crop
+  int acquire_candidates = 6;       // how many are verified on a native-resolution crop
+  double wedge_check_px = 40.0;     // verified boxes this large must show the wedge to win over a decoy
   double track_confidence = 0.05;   // to keep it from a crop
   double gate_chi2 = 13.8;          // 99.9 % of a 2-D Gaussian
   double gate_min_px = 6.0;         // never gate tighter than this
   int max_predicted_frames = 30;    // then the track is lost (1 s at 30 fps)
+  int search_after_frames = 5;      // predicted this long: search the full frame again (and restart there)
   double large_box_px = 150.0;      // boxes at least this wide and high go through the Profile Checker
   bool full_frame_every_frame = false;  // the paper's plain pipeline: no crops (for comparison)
   KalmanOptions kalman;
