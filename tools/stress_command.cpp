@@ -119,7 +119,12 @@ std::string scene_yaml(const Point& p, const std::string& sweep, unsigned seed, 
   y << "ground: {texture: concrete}\n";
   y << "lighting: {local_time: \"" << p.local_time << "\", date: \"2017-09-20\"}\n";
   if (p.wind_mps > 0) y << "wind: {mean_mps: " << p.wind_mps << ", direction_deg: 70}\n";
-  if (p.shutter_s > 0) y << "exposure: {mode: key, shutter_s: " << p.shutter_s << "}\n";
+  // The camera's auto exposure, as the Phantom 4 (and the training data);
+  // the shutter sweep fixes the shutter and keeps the brightness by key.
+  if (p.shutter_s > 0)
+    y << "exposure: {mode: key, shutter_s: " << p.shutter_s << "}\n";
+  else
+    y << "exposure: {mode: auto}\n";
   if (p.fog_m > 0) y << "atmosphere: {fog_visibility_m: " << p.fog_m << "}\n";
   if (p.distractors > 0)
     y << "distractors: {decoys: " << p.distractors / 2 << ", discs: " << p.distractors - p.distractors / 2
