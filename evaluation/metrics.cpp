@@ -1,5 +1,8 @@
 #include "evaluation/metrics.h"
 
+#include "tracker/track_metrics.h"
+#include "tracker/yolo_decode.h"
+
 #include <algorithm>
 #include <cmath>
 #include <fstream>
@@ -14,19 +17,6 @@ namespace ldy::evaluation {
 namespace {
 
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
-
-double iou(const std::array<double, 4>& a, const std::array<double, 4>& b) {
-  const double iw = std::min(a[2], b[2]) - std::max(a[0], b[0]);
-  const double ih = std::min(a[3], b[3]) - std::max(a[1], b[1]);
-  if (iw <= 0 || ih <= 0) return 0.0;
-  const double inter = iw * ih;
-  return inter / ((a[2] - a[0]) * (a[3] - a[1]) + (b[2] - b[0]) * (b[3] - b[1]) - inter);
-}
-
-double wrapped_deg(double a, double b) {
-  double d = std::fmod(std::abs(a - b), 360.0);
-  return d > 180.0 ? 360.0 - d : d;
-}
 
 nlohmann::json number_or_null(double v) { return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(nullptr); }
 
@@ -164,7 +154,7 @@ MethodMetrics evaluate(const std::string& name, const std::vector<annotations::F
       ++metrics.missing_frames;
     }
     const bool visible = t.bbox_px.has_value() && t.visible_fraction > 0.0;
-    const double overlap = p && p->record.bbox_px && visible ? iou(*p->record.bbox_px, *t.bbox_px) : 0.0;
+    const double overlap = p && p->record.bbox_px && visible ? tracker::box_iou(*p->record.bbox_px, *t.bbox_px) : 0.0;
     for (const std::string& group : groups_of(t)) {
       GroupMetrics& g = metrics.groups[group];
       if (g.true_positives.empty())
@@ -196,7 +186,7 @@ MethodMetrics evaluate(const std::string& name, const std::vector<annotations::F
       if (p && p->record.center_px && t.direction_deg) {
         ++g.direction_asked;
         if (p->record.direction_deg)
-          g.direction_errors_deg.push_back(wrapped_deg(*p->record.direction_deg, *t.direction_deg));
+          g.direction_errors_deg.push_back(tracker::wrapped_angle_difference_deg(*p->record.direction_deg, *t.direction_deg));
       }
     }
   }

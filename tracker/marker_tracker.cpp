@@ -62,27 +62,21 @@ TrackResult MarkerTracker::process(const cv::Mat& bgr, double time_s) {
   const bool tracking = kalman_.initialised() && !options_.full_frame_every_frame && !searching;
   cv::Rect window(0, 0, bgr.cols, bgr.rows);
   int input_size = options_.acquire_size;
+  // A square of the given side around a centre (padded where it leaves the
+  // frame, as in training), at least min_crop_px, at most the longer side.
+  auto square_around = [&](const Eigen::Vector2d& c, double side) {
+    const int s = static_cast<int>(
+        std::lround(std::clamp<double>(side, options_.min_crop_px, std::max(bgr.cols, bgr.rows))));
+    return cv::Rect(static_cast<int>(std::lround(c.x() + 0.5 - s / 2.0)),
+                    static_cast<int>(std::lround(c.y() + 0.5 - s / 2.0)), s, s);
+  };
   if (tracking) {
-    // A square around the prediction (padded where it leaves the frame, as
-    // in training), at most the frame's longer side.
-    const double side = std::clamp<double>(options_.crop_factor * kalman_.size() + 4.0 * kalman_.centre_sigma_px(),
-                                           options_.min_crop_px, std::max(bgr.cols, bgr.rows));
-    const Eigen::Vector2d c = kalman_.centre();
-    const int s = static_cast<int>(std::lround(side));
-    window = cv::Rect(static_cast<int>(std::lround(c.x() + 0.5 - s / 2.0)),
-                      static_cast<int>(std::lround(c.y() + 0.5 - s / 2.0)), s, s);
+    window = square_around(kalman_.centre(),
+                           options_.crop_factor * kalman_.size() + 4.0 * kalman_.centre_sigma_px());
     input_size = options_.crop_size;
   }
   result.used_full_frame = input_size == options_.acquire_size;
 
-  // A square crop of side max(min_crop, crop_factor x size) around a centre.
-  auto crop_around = [&](const Eigen::Vector2d& c, double size) {
-    const double side = std::clamp<double>(options_.crop_factor * size, options_.min_crop_px,
-                                           std::max(bgr.cols, bgr.rows));
-    const int s = static_cast<int>(std::lround(side));
-    return cv::Rect(static_cast<int>(std::lround(c.x() + 0.5 - s / 2.0)),
-                    static_cast<int>(std::lround(c.y() + 0.5 - s / 2.0)), s, s);
-  };
   auto centre_of = [](const ImageDetection& d) {
     return Eigen::Vector2d((d.bbox_px[0] + d.bbox_px[2]) / 2, (d.bbox_px[1] + d.bbox_px[3]) / 2);
   };
@@ -117,7 +111,7 @@ TrackResult MarkerTracker::process(const cv::Mat& bgr, double time_s) {
     for (int k = 0; k < std::min<int>(options_.acquire_candidates, static_cast<int>(candidates.size())); ++k) {
       const ImageDetection& c = candidates[k];
       const double size = 0.5 * ((c.bbox_px[2] - c.bbox_px[0]) + (c.bbox_px[3] - c.bbox_px[1]));
-      const cv::Rect crop = crop_around(centre_of(c), size);
+      const cv::Rect crop = square_around(centre_of(c), options_.crop_factor * size);
       for (const ImageDetection& v : detector_.detect(bgr, crop, options_.crop_size)) {
         // The verified box must be the candidate, not a neighbour in its crop.
         if ((centre_of(v) - centre_of(c)).norm() > std::max(8.0, size)) continue;

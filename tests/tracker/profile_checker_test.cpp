@@ -10,14 +10,10 @@
 #include "render/image_io.h"
 #include "render/ray_scene.h"
 #include "tests/render/image_measure.h"
+#include "tracker/track_metrics.h"
 
 namespace ldy::tracker {
 namespace {
-
-double wrapped_difference_deg(double a, double b) {
-  double d = std::fmod(std::abs(a - b), 360.0);
-  return d > 180.0 ? 360.0 - d : d;
-}
 
 struct Rendered {
   cv::Mat gray;
@@ -61,7 +57,7 @@ TEST_P(ProfileCheckerAngles, V2FindsCentreAndDirection) {
   // Measured: 0.02 - 0.20 px over these nine yaws (a 171 px sheet).
   EXPECT_LT(centre_error, 0.5);
   ASSERT_TRUE(result.direction_deg);
-  EXPECT_LT(wrapped_difference_deg(*result.direction_deg, *r.truth.direction_deg), 3.0)
+  EXPECT_LT(wrapped_angle_difference_deg(*result.direction_deg, *r.truth.direction_deg), 3.0)
       << "measured " << *result.direction_deg << " truth " << *r.truth.direction_deg;
   EXPECT_NEAR(result.marker_width_px, *r.truth.marker_width_px, 0.05 * *r.truth.marker_width_px);
 }
@@ -75,7 +71,7 @@ TEST_P(ProfileCheckerAngles, V1FindsFourteenSubProfilesAndTheDirection) {
                                          result.center_px[1] - (*r.truth.center_px)[1]);
   EXPECT_LT(centre_error, 4.0);
   ASSERT_TRUE(result.direction_deg);
-  EXPECT_LT(wrapped_difference_deg(*result.direction_deg, *r.truth.direction_deg), 4.0)
+  EXPECT_LT(wrapped_angle_difference_deg(*result.direction_deg, *r.truth.direction_deg), 4.0)
       << "measured " << *result.direction_deg << " truth " << *r.truth.direction_deg;
 }
 
