@@ -1,9 +1,21 @@
+// GCC 12 warns falsely about the AVX-512 intrinsics' undefined start values
+// inside Eigen's vectorised sin and cos (GCC bug 105593): silenced for the
+// intrinsics headers only, which are first included here.
+#pragma GCC diagnostic push
+#pragma GCC diagnostic ignored "-Wuninitialized"
+#pragma GCC diagnostic ignored "-Wmaybe-uninitialized"
+#include <immintrin.h>
+#pragma GCC diagnostic pop
+
 #include "render/renderer.h"
 
 #include <algorithm>
 #include <cmath>
 #include <limits>
 
+#include <xmmintrin.h>
+
+#include <Eigen/Core>
 #include <tbb/blocked_range2d.h>
 #include <tbb/parallel_for.h>
 
@@ -14,11 +26,50 @@ namespace ldy::render {
 namespace {
 
 constexpr int kPacket = 16;  // 4 x 4 pixels per rtcIntersect16 packet
+using LaneArray = Eigen::Array<float, kPacket, 1>;
+using LaneMap = Eigen::Map<LaneArray>;
+using ConstLaneMap = Eigen::Map<const LaneArray>;
+
+// Vectorised maths over one packet's lanes with Eigen's exp, log, sin, cos.
+inline void exp_negated_lanes(const float* x, float* out) { LaneMap{out} = (-ConstLaneMap{x}).exp(); }
+
+// Box-Muller: three standard normal numbers per lane from four uniforms in (0, 1).
+inline void gaussians_lanes(const float (&u)[4][kPacket], float (&gauss)[3][kPacket]) {
+  constexpr float kTwoPi = float(2.0 * M_PI);
+  const LaneArray radius0 = (-2.0f * ConstLaneMap{u[0]}.log()).sqrt();
+  const LaneArray angle0 = kTwoPi * ConstLaneMap{u[1]};
+  const LaneArray radius1 = (-2.0f * ConstLaneMap{u[2]}.log()).sqrt();
+  const LaneArray angle1 = kTwoPi * ConstLaneMap{u[3]};
+  LaneMap{gauss[0]} = radius0 * angle0.cos();
+  LaneMap{gauss[1]} = radius0 * angle0.sin();
+  LaneMap{gauss[2]} = radius1 * angle1.cos();
+}
 
 // Maps a uniform number to the tent filter on [-1, 1] (inverse CDF).
 inline float tent_offset(float u) {
-  return u < 0.5f ? std::sqrt(2.0f * u) - 1.0f : 1.0f - std::sqrt(2.0f - 2.0f * u);
+  const bool low = u < 0.5f;
+  const float root = std::sqrt(low ? 2.0f * u : 2.0f - 2.0f * u);  // one root per lane, not two
+  return low ? root - 1.0f : 1.0f - root;
 }
+
+// A uniform number in (0, 1) from one 16-bit half of a Philox word.
+inline float unit16(uint32_t word, int half) {
+  return (float((word >> (16 * half)) & 0xFFFFu) + 0.5f) * (1.0f / 65536.0f);
+}
+
+// Flush-to-zero and denormals-are-zero for the calling thread while in scope:
+// Embree's traversal and the shading run several times slower on denormals.
+// Only values below 1e-38 change, the same way on every thread.
+class DenormalsAreZero {
+ public:
+  DenormalsAreZero() : saved_(_mm_getcsr()) { _mm_setcsr(saved_ | 0x8040u); }
+  ~DenormalsAreZero() { _mm_setcsr(saved_); }
+  DenormalsAreZero(const DenormalsAreZero&) = delete;
+  DenormalsAreZero& operator=(const DenormalsAreZero&) = delete;
+
+ private:
+  unsigned saved_;
+};
 
 // Orthonormal basis around a unit vector (Frisvad / Duff et al.).
 inline void basis(const Eigen::Vector3d& n, Eigen::Vector3d& t, Eigen::Vector3d& b) {
@@ -76,15 +127,19 @@ FrameRenderer::FrameRenderer(const RayScene& scene)
   }
 }
 
-Eigen::Vector2f FrameRenderer::undistorted(float u, float v) const {
-  const float x = std::clamp(u + float(kMapMargin), 0.0f, float(map_width_ - 2));
-  const float y = std::clamp(v + float(kMapMargin), 0.0f, float(map_height_ - 2));
-  const int i = int(x), j = int(y);
-  const float fx = x - float(i), fy = y - float(j);
-  const float* a = &undistort_map_[(size_t(j) * map_width_ + i) * 2];
-  const float* b = a + size_t(map_width_) * 2;
-  return Eigen::Vector2f((1 - fy) * ((1 - fx) * a[0] + fx * a[2]) + fy * ((1 - fx) * b[0] + fx * b[2]),
-                         (1 - fy) * ((1 - fx) * a[1] + fx * a[3]) + fy * ((1 - fx) * b[1] + fx * b[3]));
+void FrameRenderer::undistort_lanes(const float* u, const float* v, float* nx, float* ny) const {
+  const float* map = undistort_map_.data();
+  const float max_x = float(map_width_ - 2), max_y = float(map_height_ - 2);
+#pragma GCC ivdep
+  for (int k = 0; k < kLanes; ++k) {
+    const float x = std::min(std::max(u[k] + float(kMapMargin), 0.0f), max_x);
+    const float y = std::min(std::max(v[k] + float(kMapMargin), 0.0f), max_y);
+    const int i = int(x), j = int(y);
+    const float fx = x - float(i), fy = y - float(j);
+    const int a = (j * map_width_ + i) * 2, b = a + map_width_ * 2;
+    nx[k] = (1 - fy) * ((1 - fx) * map[a] + fx * map[a + 2]) + fy * ((1 - fx) * map[b] + fx * map[b + 2]);
+    ny[k] = (1 - fy) * ((1 - fx) * map[a + 1] + fx * map[a + 3]) + fy * ((1 - fx) * map[b + 1] + fx * map[b + 3]);
+  }
 }
 
 FrameExposure FrameRenderer::exposure(int frame) const {
@@ -235,31 +290,51 @@ void FrameRenderer::add_sensor_noise(int frame, double iso, LinearImage& image) 
   const SensorSpec& sensor = scene_.description().sensor;
   const double per_unit = sensor.electrons_per_unit(iso);
   const uint64_t seed = scene_.description().seed;
-  const double read_variance = sensor.read_noise_e * sensor.read_noise_e;
-  // Per pixel one Philox draw gives four Gaussians (two Box-Muller pairs), one
-  // per channel. From 30 electrons up, shot plus read noise is the Gaussian
-  // N(n, n + read^2) (the Poisson's normal limit, variance error under 1 %);
-  // below, Knuth's exact Poisson draw plus the Gaussian read noise.
+  const float per_unit_f = float(per_unit), inv_per_unit = float(1.0 / per_unit);
+  const float read_variance = float(sensor.read_noise_e * sensor.read_noise_e);
+  const float read_noise = float(sensor.read_noise_e);
+  const int width = image.width;
+  // Per pixel one Philox draw gives three Gaussians (Box-Muller, in float with
+  // Eigen's vectorised log, sin and cos over 16 pixels), one per channel. From
+  // 30 electrons up, shot plus read noise is the Gaussian N(n, n + read^2)
+  // (the Poisson's normal limit, variance error under 1 %); below, Knuth's
+  // exact Poisson draw plus the Gaussian read noise.
   tbb::parallel_for(0, image.height, [&](int y) {
-    for (int x = 0; x < image.width; ++x) {
-      const uint32_t pixel = uint32_t(y) * uint32_t(image.width) + uint32_t(x);
-      const auto u = philox_uniform4(seed, RandomStream::kSensorNoise, uint32_t(frame), pixel, 0);
-      double gauss[4];
-      for (int pair = 0; pair < 2; ++pair) {
-        // In double: 1 - u is at least 2^-32, which float would round to 0.
-        const double radius = std::sqrt(-2.0 * std::log(1.0 - u[2 * pair]));
-        const double angle = 2.0 * M_PI * u[2 * pair + 1];
-        gauss[2 * pair] = radius * std::cos(angle);
-        gauss[2 * pair + 1] = radius * std::sin(angle);
+    const DenormalsAreZero denormals_are_zero;
+    for (int x0 = 0; x0 < width; x0 += kPacket) {
+      const int count = std::min(kPacket, width - x0);
+      const uint32_t first = uint32_t(y) * uint32_t(width) + uint32_t(x0);
+      float u[4][kPacket];
+#pragma GCC ivdep
+      for (int k = 0; k < kPacket; ++k) {
+        const auto w = philox_words(seed, RandomStream::kSensorNoise, uint32_t(frame), first + uint32_t(k), 0);
+        // 24 bits, centred in their interval: never 0, so the log is finite.
+        for (int i = 0; i < 4; ++i) u[i][k] = (float(w[i] >> 8) + 0.5f) * (1.0f / 16777216.0f);
       }
+      float gauss[3][kPacket];
+      gaussians_lanes(u, gauss);
+      float* pixels = &image.rgb[size_t(first) * 3];
+      int dim[3][kPacket];  // below 30 electrons: left for the exact draw
+      int any_dim = 0;
       for (int c = 0; c < 3; ++c) {
-        float& value = image.at(x, y, c);
-        const double n = std::clamp(double(value), 0.0, 1.0) * per_unit;
-        const double electrons =
-            n >= 30.0 ? n + std::sqrt(n + read_variance) * gauss[c]
-                      : knuth_poisson(n, seed, uint32_t(frame), pixel, uint32_t(c + 1)) + sensor.read_noise_e * gauss[c];
-        value = float(electrons / per_unit);
+#pragma GCC ivdep
+        for (int k = 0; k < count; ++k) {
+          float& value = pixels[3 * k + c];
+          const float n = std::min(std::max(value, 0.0f), 1.0f) * per_unit_f;
+          dim[c][k] = n < 30.0f ? 1 : 0;
+          any_dim |= dim[c][k];
+          value = dim[c][k] ? value : (n + std::sqrt(n + read_variance) * gauss[c][k]) * inv_per_unit;
+        }
       }
+      if (!any_dim) continue;
+      for (int k = 0; k < count; ++k)
+        for (int c = 0; c < 3; ++c) {
+          if (!dim[c][k]) continue;
+          float& value = pixels[3 * k + c];
+          const double n = std::clamp(double(value), 0.0, 1.0) * per_unit;
+          value = float((knuth_poisson(n, seed, uint32_t(frame), first + uint32_t(k), uint32_t(c + 1)) +
+                         read_noise * gauss[c][k]) * double(inv_per_unit));
+        }
     }
   });
 }
@@ -371,6 +446,8 @@ void FrameRenderer::render_tile(int frame, const PinholeCamera& cam, const Frame
   GroundLookup lookup;
   int lookup_lane[kPacket];
 
+  static_assert(kPacket == kLanes, "one packet is one set of lanes");
+  const DenormalsAreZero denormals_are_zero;
   for (int py = y0; py < y1; py += 4)
     for (int px = x0; px < x1; px += 4) {
       float sum[3][kPacket] = {};
@@ -378,18 +455,33 @@ void FrameRenderer::render_tile(int frame, const PinholeCamera& cam, const Frame
       // looked up once per pixel, at its first sample that lands on the ground.
       float ground[3][kPacket];
       bool have_ground[kPacket] = {};
+      uint32_t pixel[kPacket];
+      for (int k = 0; k < kPacket; ++k) {
+        const int x = px + (k & 3), y = py + (k >> 2);
+        valid[k] = (x < x1 && y < y1) ? -1 : 0;
+        pixel[k] = uint32_t(y) * uint32_t(width) + uint32_t(x);
+      }
+      // One Philox draw per lane gives two samples' pixel jitter and sun-disc
+      // numbers (16 bits each: 1/65536 of a stratum); one more gives eight
+      // samples' times in the exposure.
+      uint32_t sample_words[4][kPacket], time_words[4][kPacket];
       for (int s = 0; s < spp; ++s) {
         const float stratum_x = float(s % strata), stratum_y = float(s / strata);
+        const int half = s & 1;
+        if (half == 0) {
+#pragma GCC ivdep
+          for (int k = 0; k < kPacket; ++k) {
+            const auto w = philox_words(d.seed, RandomStream::kPixelSample, uint32_t(frame), pixel[k], uint32_t(s / 2));
+            for (int i = 0; i < 4; ++i) sample_words[i][k] = w[i];
+          }
+        }
         // Loop A: camera rays, every lane (invalid lanes are masked off).
 #pragma GCC ivdep
         for (int k = 0; k < kPacket; ++k) {
           const int x = px + (k & 3), y = py + (k >> 2);
-          valid[k] = (x < x1 && y < y1) ? -1 : 0;
-          const uint32_t pixel = uint32_t(y) * uint32_t(width) + uint32_t(x);
-          const auto r = philox_uniform4(d.seed, RandomStream::kPixelSample, uint32_t(frame), pixel,
-                                         uint32_t(s));
-          const float jx = stratified ? (stratum_x + float(r[0])) * inv_strata : float(r[0]);
-          const float jy = stratified ? (stratum_y + float(r[1])) * inv_strata : float(r[1]);
+          const float r0 = unit16(sample_words[0][k], half), r1 = unit16(sample_words[1][k], half);
+          const float jx = stratified ? (stratum_x + r0) * inv_strata : r0;
+          const float jy = stratified ? (stratum_y + r1) * inv_strata : r1;
           const float u = float(x) + radius * tent_offset(jx);
           const float v = float(y) + radius * tent_offset(jy);
           sample_u[k] = u;
@@ -408,34 +500,36 @@ void FrameRenderer::render_tile(int frame, const PinholeCamera& cam, const Frame
           primary.ray.id[k] = unsigned(k);
           primary.ray.flags[k] = 0;
           primary.hit.geomID[k] = RTC_INVALID_GEOMETRY_ID;
-          disc_u[k] = float(r[2]);
-          disc_v[k] = float(r[3]);
+          disc_u[k] = unit16(sample_words[2][k], half);
+          disc_v[k] = unit16(sample_words[3][k], half);
         }
+        float nx[kPacket], ny[kPacket];
+        if (distorted) undistort_lanes(sample_u, sample_v, nx, ny);
         if (motion.active) {
           // Each sample at its own time in the exposure (and, with a rolling
           // shutter, its row's readout time): its own camera pose, from the
           // knots. Written as lane loops so that they vectorise.
-          float nx[kPacket], ny[kPacket], knot_f[kPacket];
+          float knot_f[kPacket];
           int knot_j[kPacket];
-          if (distorted) {
-            for (int k = 0; k < kPacket; ++k) {
-              const Eigen::Vector2f n = undistorted(sample_u[k], sample_v[k]);
-              nx[k] = n.x();
-              ny[k] = n.y();
-            }
-          } else {
+          if (!distorted) {
             for (int k = 0; k < kPacket; ++k) {
               nx[k] = (sample_u[k] - cx) * inv_f;
               ny[k] = (sample_v[k] - cy) * inv_f;
             }
           }
+          if (s % 8 == 0) {
+#pragma GCC ivdep
+            for (int k = 0; k < kPacket; ++k) {
+              const auto w = philox_words(d.seed, RandomStream::kShutterTime, uint32_t(frame), pixel[k], uint32_t(s / 8));
+              for (int i = 0; i < 4; ++i) time_words[i][k] = w[i];
+            }
+          }
+          const int time_word = (s % 8) / 2;
 #pragma GCC ivdep
           for (int k = 0; k < kPacket; ++k) {
-            const uint32_t pixel = uint32_t(py + (k >> 2)) * uint32_t(width) + uint32_t(px + (k & 3));
-            const uint32_t w = philox_words(d.seed, RandomStream::kShutterTime, uint32_t(frame), pixel, uint32_t(s))[0];
-            const float tau = float(w >> 8) * (1.0f / 16777216.0f);
+            const float tau = unit16(time_words[time_word][k], half);
             const float row = sample_v[k] * inv_rows - 0.5f;
-            const float a = std::clamp((time_offset + shutter * (tau - 0.5f) + readout_s * row) * inv_span, 0.0f, 1.0f) *
+            const float a = std::min(std::max((time_offset + shutter * (tau - 0.5f) + readout_s * row) * inv_span, 0.0f), 1.0f) *
                             float(MotionTable::kKnots - 1);
             knot_j[k] = std::min(int(a), MotionTable::kKnots - 2);
             knot_f[k] = a - float(knot_j[k]);
@@ -461,9 +555,9 @@ void FrameRenderer::render_tile(int frame, const PinholeCamera& cam, const Frame
           }
         } else if (distorted) {
           // Through the lens: undo the distortion of each sample position.
+#pragma GCC ivdep
           for (int k = 0; k < kPacket; ++k) {
-            const Eigen::Vector2f n = undistorted(sample_u[k], sample_v[k]);
-            for (int c = 0; c < 3; ++c) ray_dir[c][k] = axis[0][c] * n.x() + axis[1][c] * n.y() + axis[2][c];
+            for (int c = 0; c < 3; ++c) ray_dir[c][k] = axis[0][c] * nx[k] + axis[1][c] * ny[k] + axis[2][c];
             primary.ray.dir_x[k] = ray_dir[0][k];
             primary.ray.dir_y[k] = ray_dir[1][k];
             primary.ray.dir_z[k] = ray_dir[2][k];
@@ -615,11 +709,15 @@ void FrameRenderer::render_tile(int frame, const PinholeCamera& cam, const Frame
         }
         float transmittance[kPacket];
         if (fog) {
+          // Eigen's vectorised exp over the packet, instead of one libm call per lane.
+          float optical_depth[kPacket];
           for (int k = 0; k < kPacket; ++k) {
             const float length = std::sqrt(ray_dir[0][k] * ray_dir[0][k] + ray_dir[1][k] * ray_dir[1][k] +
                                            ray_dir[2][k] * ray_dir[2][k]);
-            transmittance[k] = missed[k] ? 0.0f : std::exp(-extinction * t[k] * length);
+            optical_depth[k] = extinction * t[k] * length;
           }
+          exp_negated_lanes(optical_depth, transmittance);
+          for (int k = 0; k < kPacket; ++k) transmittance[k] = missed[k] ? 0.0f : transmittance[k];
         } else {
           for (float& value : transmittance) value = 1.0f;
         }

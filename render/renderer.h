@@ -74,7 +74,9 @@ class FrameRenderer {
   std::vector<float> undistort_map_;
   int map_width_ = 0, map_height_ = 0;
   static constexpr int kMapMargin = 6;
-  Eigen::Vector2f undistorted(float u, float v) const;
+  // Undistorted normalised coordinates of kLanes sample positions (pixels).
+  static constexpr int kLanes = 16;  // one Embree packet
+  void undistort_lanes(const float* u, const float* v, float* nx, float* ny) const;
   double horizontal_lux_ = 1.0;  // sun and sky on a horizontal plane
   Rgb balance_ = Rgb::Ones();    // white balance
   Rgb airlight_;                 // fog's airlight radiance (cd/m^2)
