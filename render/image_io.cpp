@@ -33,11 +33,17 @@ std::vector<uint8_t> to_srgb8(const LinearImage& image) {
   std::vector<uint8_t> out(image.rgb.size());
   const size_t row = size_t(image.width) * 3;
   tbb::parallel_for(0, image.height, [&](int y) {
-    const size_t first = size_t(y) * row;
-    for (size_t i = first; i < first + row; ++i) {
-      const float v = image.rgb[i];
+    // Raw pointers and no branches: the loop vectorises (a gather from the
+    // table), and noisy pixels cost no mispredictions.
+    const size_t n = row;  // a local: a byte store could alias a captured reference
+    const float* in = image.rgb.data() + size_t(y) * n;
+    uint8_t* o = out.data() + size_t(y) * n;
+    const uint32_t* lut = table.value;
+#pragma GCC ivdep
+    for (size_t i = 0; i < n; ++i) {
+      const float v = in[i];
       const float l = v > 0.0f ? std::min(v, 1.0f) : 0.0f;  // NaN and negatives to black
-      out[i] = uint8_t(table.value[int(l * SrgbTable::kSize + 0.5f)]);
+      o[i] = uint8_t(lut[int(l * SrgbTable::kSize + 0.5f)]);
     }
   });
   return out;

@@ -44,6 +44,8 @@ RayScene::RayScene(const SceneDescription& description)
   rtcSetDeviceErrorFunction(device_, embree_error, &embree_error_);
   scene_ = rtcNewScene(device_);
   rtcSetSceneBuildQuality(scene_, RTC_BUILD_QUALITY_HIGH);
+  shadow_scene_ = rtcNewScene(device_);
+  rtcSetSceneBuildQuality(shadow_scene_, RTC_BUILD_QUALITY_HIGH);
   terrain_seed_ = philox_u32(description.seed, RandomStream::kHeightField, 0, 0, 0);
 
   ground_texture_ = make_ground_texture(description.ground.texture, description.seed);
@@ -55,7 +57,9 @@ RayScene::RayScene(const SceneDescription& description)
   if (!description.boxes.empty()) add_boxes();
   if (!description.decals.empty()) add_decals();
   rtcCommitScene(scene_);
+  rtcCommitScene(shadow_scene_);
   if (!embree_error_.empty()) {
+    rtcReleaseScene(shadow_scene_);
     rtcReleaseScene(scene_);
     rtcReleaseDevice(device_);
     throw std::runtime_error(embree_error_);
@@ -63,11 +67,13 @@ RayScene::RayScene(const SceneDescription& description)
 }
 
 RayScene::~RayScene() {
+  if (shadow_scene_) rtcReleaseScene(shadow_scene_);
   if (scene_) rtcReleaseScene(scene_);
   if (device_) rtcReleaseDevice(device_);
 }
 
-unsigned RayScene::attach_quads(const std::vector<float>& xyz, const std::vector<unsigned>& quads) {
+unsigned RayScene::attach_quads(const std::vector<float>& xyz, const std::vector<unsigned>& quads,
+                                bool casts_shadows) {
   RTCGeometry geom = rtcNewGeometry(device_, RTC_GEOMETRY_TYPE_QUAD);
   const size_t vertex_count = xyz.size() / 3;
   // Embree reads vertices as 16 bytes: allocate one padding float.
@@ -80,6 +86,10 @@ unsigned RayScene::attach_quads(const std::vector<float>& xyz, const std::vector
   std::copy(quads.begin(), quads.end(), indices);
   rtcCommitGeometry(geom);
   const unsigned id = rtcAttachGeometry(scene_, geom);
+  if (casts_shadows) {
+    rtcAttachGeometryByID(shadow_scene_, geom, id);
+    ++shadow_casters_;
+  }
   rtcReleaseGeometry(geom);
   return id;
 }
@@ -102,7 +112,7 @@ void RayScene::add_plane_ground() {
   // Counter-clockwise from above, so the geometric normal points up.
   const std::vector<float> xyz = {float(cx - h), float(cy - h), z, float(cx + h), float(cy - h), z,
                                   float(cx + h), float(cy + h), z, float(cx - h), float(cy + h), z};
-  ground_id_ = attach_quads(xyz, {0, 1, 2, 3});
+  ground_id_ = attach_quads(xyz, {0, 1, 2, 3}, false);
 }
 
 double RayScene::terrain_height(double x, double y) const {
@@ -147,7 +157,7 @@ void RayScene::add_height_field_ground() {
       const unsigned a = unsigned(j * (n + 1) + i);
       quads.insert(quads.end(), {a, a + 1, a + 1 + unsigned(n + 1), a + unsigned(n + 1)});
     }
-  ground_id_ = attach_quads(xyz, quads);
+  ground_id_ = attach_quads(xyz, quads, true);
 
   // Flat skirt around the relief out to the full ground extent: four quads.
   const double outer = std::max(0.5 * g.extent_m, half + 1.0);
@@ -157,7 +167,8 @@ void RayScene::add_height_field_ground() {
   for (auto v : {p(-outer, -outer), p(outer, -outer), p(outer, outer), p(-outer, outer),
                  p(-half, -half), p(half, -half), p(half, half), p(-half, half)})
     ring.insert(ring.end(), v.begin(), v.end());
-  skirt_id_ = attach_quads(ring, {0, 1, 5, 4, 1, 2, 6, 5, 2, 3, 7, 6, 3, 0, 4, 7});
+  // The relief can dip below the skirt, whose rim may then shade a valley.
+  skirt_id_ = attach_quads(ring, {0, 1, 5, 4, 1, 2, 6, 5, 2, 3, 7, 6, 3, 0, 4, 7}, true);
 }
 
 void RayScene::add_marker() {
@@ -170,7 +181,7 @@ void RayScene::add_marker() {
     const Eigen::Vector3d w = c + r * corner;
     xyz.insert(xyz.end(), {float(w.x()), float(w.y()), float(w.z())});
   }
-  marker_id_ = attach_quads(xyz, {0, 1, 2, 3});
+  marker_id_ = attach_quads(xyz, {0, 1, 2, 3}, true);  // 3 mm above the ground
 }
 
 void RayScene::add_boxes() {
@@ -194,7 +205,7 @@ void RayScene::add_boxes() {
     for (const auto& f : faces)
       for (unsigned v : f) quads.push_back(first + v);
   }
-  boxes_id_ = attach_quads(xyz, quads);
+  boxes_id_ = attach_quads(xyz, quads, true);
 }
 
 // Decals lie 1 mm above the ground, below the marker plane (z = 0).
@@ -209,7 +220,7 @@ void RayScene::add_decals() {
       xyz.insert(xyz.end(), {float(d.centre_m.x() + c.x()), float(d.centre_m.y() + c.y()), float(z)});
     quads.insert(quads.end(), {first, first + 1, first + 2, first + 3});
   }
-  decals_id_ = attach_quads(xyz, quads);
+  decals_id_ = attach_quads(xyz, quads, true);
 }
 
 double RayScene::decal_albedo(unsigned index, double x, double y) const {

@@ -26,6 +26,10 @@ class RayScene {
   RayScene& operator=(const RayScene&) = delete;
 
   RTCScene handle() const { return scene_; }
+  // Everything that can block sunlight: all geometry but a flat plane ground,
+  // which no ray leaving a surface toward a sun above the horizon can meet.
+  // Shadow rays go here (the same result, fewer tests); null when empty.
+  RTCScene shadow_handle() const { return shadow_casters_ > 0 ? shadow_scene_ : nullptr; }
   unsigned ground_geometry() const { return ground_id_; }
   unsigned ground_skirt_geometry() const { return skirt_id_; }
   unsigned marker_geometry() const { return marker_id_; }
@@ -52,11 +56,14 @@ class RayScene {
   void add_marker();
   void add_boxes();
   void add_decals();
-  unsigned attach_quads(const std::vector<float>& xyz, const std::vector<unsigned>& quads);
+  // Attaches to the scene, and to the shadow scene if it can cast shadows.
+  unsigned attach_quads(const std::vector<float>& xyz, const std::vector<unsigned>& quads, bool casts_shadows);
 
   SceneDescription description_;
   RTCDevice device_ = nullptr;
   RTCScene scene_ = nullptr;
+  RTCScene shadow_scene_ = nullptr;
+  int shadow_casters_ = 0;
   unsigned ground_id_ = RTC_INVALID_GEOMETRY_ID;
   unsigned skirt_id_ = RTC_INVALID_GEOMETRY_ID;
   unsigned marker_id_ = RTC_INVALID_GEOMETRY_ID;

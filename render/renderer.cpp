@@ -448,6 +448,15 @@ void FrameRenderer::render_tile(int frame, const PinholeCamera& cam, const Frame
 
   static_assert(kPacket == kLanes, "one packet is one set of lanes");
   const DenormalsAreZero denormals_are_zero;
+  const RTCScene shadow_scene = scene_.shadow_handle();
+  // Ray fields Embree only reads: set once per tile.
+  for (int k = 0; k < kPacket; ++k) {
+    primary.ray.tnear[k] = shadow.tnear[k] = 0.0f;
+    primary.ray.time[k] = shadow.time[k] = 0.0f;
+    primary.ray.mask[k] = shadow.mask[k] = 0xFFFFFFFFu;
+    primary.ray.id[k] = shadow.id[k] = unsigned(k);
+    primary.ray.flags[k] = shadow.flags[k] = 0;
+  }
   for (int py = y0; py < y1; py += 4)
     for (int px = x0; px < x1; px += 4) {
       float sum[3][kPacket] = {};
@@ -493,12 +502,7 @@ void FrameRenderer::render_tile(int frame, const PinholeCamera& cam, const Frame
           ray_dir[0][k] = primary.ray.dir_x[k] = axis[0][0] * dcx + axis[1][0] * dcy + axis[2][0];
           ray_dir[1][k] = primary.ray.dir_y[k] = axis[0][1] * dcx + axis[1][1] * dcy + axis[2][1];
           ray_dir[2][k] = primary.ray.dir_z[k] = axis[0][2] * dcx + axis[1][2] * dcy + axis[2][2];
-          primary.ray.tnear[k] = 0.0f;
           primary.ray.tfar[k] = inf;
-          primary.ray.time[k] = 0.0f;
-          primary.ray.mask[k] = 0xFFFFFFFFu;
-          primary.ray.id[k] = unsigned(k);
-          primary.ray.flags[k] = 0;
           primary.hit.geomID[k] = RTC_INVALID_GEOMETRY_ID;
           disc_u[k] = unit16(sample_words[2][k], half);
           disc_v[k] = unit16(sample_words[3][k], half);
@@ -619,12 +623,7 @@ void FrameRenderer::render_tile(int frame, const PinholeCamera& cam, const Frame
           shadow.dir_x[k] = cos_a * sun[0] + cp * sun_t[0] + sp * sun_b[0];
           shadow.dir_y[k] = cos_a * sun[1] + cp * sun_t[1] + sp * sun_b[1];
           shadow.dir_z[k] = cos_a * sun[2] + cp * sun_t[2] + sp * sun_b[2];
-          shadow.tnear[k] = 0.0f;
           shadow.tfar[k] = inf;
-          shadow.time[k] = 0.0f;
-          shadow.mask[k] = 0xFFFFFFFFu;
-          shadow.id[k] = unsigned(k);
-          shadow.flags[k] = 0;
           shadow_valid[k] = (shadows & (cos_sun[k] > 0.0f)) ? -1 : 0;
         }
 
@@ -680,7 +679,7 @@ void FrameRenderer::render_tile(int frame, const PinholeCamera& cam, const Frame
             albedo[2][k] = ground[2][k] = gb[i];
           }
         }
-        if (shadows) rtcOccluded16(shadow_valid, scene_.handle(), &shadow_context, &shadow);
+        if (shadows && shadow_scene) rtcOccluded16(shadow_valid, shadow_scene, &shadow_context, &shadow);
         if (drone_shadow) {
           // The drone's body, a box just above the camera, by the slab test.
           for (int k = 0; k < kPacket; ++k) {
