@@ -9,6 +9,7 @@ add_library(ldy_render
   ground_truth.cpp
   image_io.cpp
   wind.cpp
+  random.cpp
 )
 target_include_directories(ldy_render PUBLIC ${PROJECT_SOURCE_DIR} ${RANDOM123_INCLUDE_DIR})
 target_link_libraries(ldy_render

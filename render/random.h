@@ -44,6 +44,13 @@ inline std::array<double, 4> philox_uniform4(uint64_t seed, RandomStream stream,
   return {w[0] * kScale, w[1] * kScale, w[2] * kScale, w[3] * kScale};
 }
 
+// philox_words for n counters at once: lane k's counter is (a, b[k], c[k])
+// and its four words go to out0[k] .. out3[k]. The same numbers; with AVX-512,
+// 16 lanes per vector on 32-bit multiplies (the compiler's own vectorisation of
+// philox_words uses slow 64-bit ones).
+void philox_words_lanes(uint64_t seed, RandomStream stream, uint32_t a, const uint32_t* b, const uint32_t* c,
+                        int n, uint32_t* out0, uint32_t* out1, uint32_t* out2, uint32_t* out3);
+
 inline uint32_t philox_u32(uint64_t seed, RandomStream stream, uint32_t a, uint32_t b, uint32_t c) {
   return philox_words(seed, stream, a, b, c)[0];
 }

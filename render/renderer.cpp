@@ -1,12 +1,4 @@
-// GCC 12 warns falsely about the AVX-512 intrinsics' undefined start values
-// inside Eigen's vectorised sin and cos (GCC bug 105593): silenced for the
-// intrinsics headers only, which are first included here.
-#pragma GCC diagnostic push
-#pragma GCC diagnostic ignored "-Wuninitialized"
-#pragma GCC diagnostic ignored "-Wmaybe-uninitialized"
-#include <immintrin.h>
-#pragma GCC diagnostic pop
-
+#include "render/intrinsics.h"  // first: Eigen's vectorised sin and cos use them
 #include "render/renderer.h"
 
 #include <algorithm>
@@ -449,6 +441,16 @@ void FrameRenderer::render_tile(int frame, const PinholeCamera& cam, const Frame
   static_assert(kPacket == kLanes, "one packet is one set of lanes");
   const DenormalsAreZero denormals_are_zero;
   const RTCScene shadow_scene = scene_.shadow_handle();
+  // Philox counters and words for one packet's samples (see below).
+  const int sample_calls = (spp + 1) / 2, time_calls = (spp + 7) / 8;
+  std::vector<uint32_t> draw_pixel(size_t(sample_calls) * kPacket), draw_index(size_t(sample_calls) * kPacket);
+  std::vector<uint32_t> word_storage(size_t(sample_calls + time_calls) * kPacket * 4);
+  uint32_t* sample_words[4];
+  uint32_t* time_words[4];
+  for (int i = 0; i < 4; ++i) {
+    sample_words[i] = word_storage.data() + size_t(i) * sample_calls * kPacket;
+    time_words[i] = word_storage.data() + size_t(4 * sample_calls + i * time_calls) * kPacket;
+  }
   // Ray fields Embree only reads: set once per tile.
   for (int k = 0; k < kPacket; ++k) {
     primary.ray.tnear[k] = shadow.tnear[k] = 0.0f;
@@ -472,23 +474,27 @@ void FrameRenderer::render_tile(int frame, const PinholeCamera& cam, const Frame
       }
       // One Philox draw per lane gives two samples' pixel jitter and sun-disc
       // numbers (16 bits each: 1/65536 of a stratum); one more gives eight
-      // samples' times in the exposure.
-      uint32_t sample_words[4][kPacket], time_words[4][kPacket];
+      // samples' times in the exposure. All of the packet's draws at once.
+      for (int call = 0; call < sample_calls; ++call)
+        for (int k = 0; k < kPacket; ++k) {
+          draw_pixel[call * kPacket + k] = pixel[k];
+          draw_index[call * kPacket + k] = uint32_t(call);
+        }
+      philox_words_lanes(d.seed, RandomStream::kPixelSample, uint32_t(frame), draw_pixel.data(), draw_index.data(),
+                         sample_calls * kPacket, sample_words[0], sample_words[1], sample_words[2], sample_words[3]);
+      if (motion.active)
+        philox_words_lanes(d.seed, RandomStream::kShutterTime, uint32_t(frame), draw_pixel.data(), draw_index.data(),
+                           time_calls * kPacket, time_words[0], time_words[1], time_words[2], time_words[3]);
       for (int s = 0; s < spp; ++s) {
         const float stratum_x = float(s % strata), stratum_y = float(s / strata);
         const int half = s & 1;
-        if (half == 0) {
-#pragma GCC ivdep
-          for (int k = 0; k < kPacket; ++k) {
-            const auto w = philox_words(d.seed, RandomStream::kPixelSample, uint32_t(frame), pixel[k], uint32_t(s / 2));
-            for (int i = 0; i < 4; ++i) sample_words[i][k] = w[i];
-          }
-        }
+        const uint32_t* const words[4] = {sample_words[0] + (s / 2) * kPacket, sample_words[1] + (s / 2) * kPacket,
+                                          sample_words[2] + (s / 2) * kPacket, sample_words[3] + (s / 2) * kPacket};
         // Loop A: camera rays, every lane (invalid lanes are masked off).
 #pragma GCC ivdep
         for (int k = 0; k < kPacket; ++k) {
           const int x = px + (k & 3), y = py + (k >> 2);
-          const float r0 = unit16(sample_words[0][k], half), r1 = unit16(sample_words[1][k], half);
+          const float r0 = unit16(words[0][k], half), r1 = unit16(words[1][k], half);
           const float jx = stratified ? (stratum_x + r0) * inv_strata : r0;
           const float jy = stratified ? (stratum_y + r1) * inv_strata : r1;
           const float u = float(x) + radius * tent_offset(jx);
@@ -504,8 +510,8 @@ void FrameRenderer::render_tile(int frame, const PinholeCamera& cam, const Frame
           ray_dir[2][k] = primary.ray.dir_z[k] = axis[0][2] * dcx + axis[1][2] * dcy + axis[2][2];
           primary.ray.tfar[k] = inf;
           primary.hit.geomID[k] = RTC_INVALID_GEOMETRY_ID;
-          disc_u[k] = unit16(sample_words[2][k], half);
-          disc_v[k] = unit16(sample_words[3][k], half);
+          disc_u[k] = unit16(words[2][k], half);
+          disc_v[k] = unit16(words[3][k], half);
         }
         float nx[kPacket], ny[kPacket];
         if (distorted) undistort_lanes(sample_u, sample_v, nx, ny);
@@ -521,17 +527,10 @@ void FrameRenderer::render_tile(int frame, const PinholeCamera& cam, const Frame
               ny[k] = (sample_v[k] - cy) * inv_f;
             }
           }
-          if (s % 8 == 0) {
-#pragma GCC ivdep
-            for (int k = 0; k < kPacket; ++k) {
-              const auto w = philox_words(d.seed, RandomStream::kShutterTime, uint32_t(frame), pixel[k], uint32_t(s / 8));
-              for (int i = 0; i < 4; ++i) time_words[i][k] = w[i];
-            }
-          }
-          const int time_word = (s % 8) / 2;
+          const uint32_t* time_word = time_words[(s % 8) / 2] + (s / 8) * kPacket;
 #pragma GCC ivdep
           for (int k = 0; k < kPacket; ++k) {
-            const float tau = unit16(time_words[time_word][k], half);
+            const float tau = unit16(time_word[k], half);
             const float row = sample_v[k] * inv_rows - 0.5f;
             const float a = std::min(std::max((time_offset + shutter * (tau - 0.5f) + readout_s * row) * inv_span, 0.0f), 1.0f) *
                             float(MotionTable::kKnots - 1);
@@ -681,20 +680,20 @@ void FrameRenderer::render_tile(int frame, const PinholeCamera& cam, const Frame
         }
         if (shadows && shadow_scene) rtcOccluded16(shadow_valid, shadow_scene, &shadow_context, &shadow);
         if (drone_shadow) {
-          // The drone's body, a box just above the camera, by the slab test.
+          // The drone's body, a box just above the camera, by the slab test,
+          // branch-free over the lanes.
+#pragma GCC ivdep
           for (int k = 0; k < kPacket; ++k) {
-            if (!shadow_valid[k] || shadow.tfar[k] < 0.0f) continue;
             const float o[3] = {shadow.org_x[k], shadow.org_y[k], shadow.org_z[k]};
             const float l[3] = {shadow.dir_x[k], shadow.dir_y[k], shadow.dir_z[k]};
             float near = 0.0f, far = inf;
             for (int c = 0; c < 3; ++c) {
               const float inv = 1.0f / l[c];
-              float a = (drone_min[c] - o[c]) * inv, b = (drone_max[c] - o[c]) * inv;
-              if (a > b) std::swap(a, b);
-              near = std::max(near, a);
-              far = std::min(far, b);
+              const float a = (drone_min[c] - o[c]) * inv, b = (drone_max[c] - o[c]) * inv;
+              near = std::max(near, std::min(a, b));
+              far = std::min(far, std::max(a, b));
             }
-            if (near <= far) shadow.tfar[k] = -inf;
+            shadow.tfar[k] = (shadow_valid[k] != 0) & (near <= far) ? -inf : shadow.tfar[k];
           }
         }
 
