@@ -37,6 +37,25 @@ inline void gaussians_lanes(const float (&u)[4][kPacket], float (&gauss)[3][kPac
   LaneMap{gauss[2]} = radius1 * angle1.cos();
 }
 
+// Camera pose per lane (origin, then the x, y, z axes) at segment j, fraction
+// f, of the motion table. With AVX-512 a component's 16 segments fill one
+// register and a permute looks them up, instead of gathers.
+inline void interpolate_pose(const MotionTable& motion, const int* j, const float* f, float (&pose)[12][kPacket]) {
+  static_assert(MotionTable::kSegments == kPacket, "one segment per register lane");
+#if defined(__AVX512F__)
+  const __m512i index = _mm512_loadu_si512(j);
+  const __m512 fraction = _mm512_loadu_ps(f);
+  for (int c = 0; c < 12; ++c) {
+    const __m512 base = _mm512_permutexvar_ps(index, _mm512_load_ps(motion.base[c]));
+    const __m512 delta = _mm512_permutexvar_ps(index, _mm512_load_ps(motion.delta[c]));
+    _mm512_storeu_ps(pose[c], _mm512_add_ps(base, _mm512_mul_ps(fraction, delta)));
+  }
+#else
+  for (int c = 0; c < 12; ++c)
+    for (int k = 0; k < kPacket; ++k) pose[c][k] = motion.base[c][j[k]] + f[k] * motion.delta[c][j[k]];
+#endif
+}
+
 // Maps a uniform number to the tent filter on [-1, 1] (inverse CDF).
 inline float tent_offset(float u) {
   const bool low = u < 0.5f;
@@ -104,33 +123,29 @@ FrameRenderer::FrameRenderer(const RayScene& scene)
   airlight_ /= 8.0;
   const CameraIntrinsics& k = scene.description().camera;
   if (k.distortion.enabled()) {
-    map_width_ = k.width + 2 * kMapMargin;
-    map_height_ = k.height + 2 * kMapMargin;
-    undistort_map_.resize(size_t(map_width_) * map_height_ * 2);
+    // Per pixel: the undistorted normalised position of its centre and the
+    // derivatives by central differences (half a pixel either side). A sample
+    // within the filter radius is then n0 + J (offset): the distortion's
+    // curvature over a pixel is below 1e-3 px.
+    lens_map_.resize(size_t(k.width) * k.height * kLensFields);
     const double f = k.focal_px();
-    tbb::parallel_for(0, map_height_, [&](int j) {
-      for (int i = 0; i < map_width_; ++i) {
-        const Eigen::Vector2d n = k.distortion.undistort(
-            Eigen::Vector2d((i - kMapMargin - k.cx()) / f, (j - kMapMargin - k.cy()) / f));
-        undistort_map_[(size_t(j) * map_width_ + i) * 2] = float(n.x());
-        undistort_map_[(size_t(j) * map_width_ + i) * 2 + 1] = float(n.y());
+    auto undistort = [&](double u, double v) {
+      return k.distortion.undistort(Eigen::Vector2d((u - k.cx()) / f, (v - k.cy()) / f));
+    };
+    tbb::parallel_for(0, k.height, [&](int y) {
+      for (int x = 0; x < k.width; ++x) {
+        const Eigen::Vector2d n0 = undistort(x, y);
+        const Eigen::Vector2d du = undistort(x + 0.5, y) - undistort(x - 0.5, y);
+        const Eigen::Vector2d dv = undistort(x, y + 0.5) - undistort(x, y - 0.5);
+        float* m = &lens_map_[(size_t(y) * k.width + x) * kLensFields];
+        m[0] = float(n0.x());
+        m[1] = float(n0.y());
+        m[2] = float(du.x());
+        m[3] = float(dv.x());
+        m[4] = float(du.y());
+        m[5] = float(dv.y());
       }
     });
-  }
-}
-
-void FrameRenderer::undistort_lanes(const float* u, const float* v, float* nx, float* ny) const {
-  const float* map = undistort_map_.data();
-  const float max_x = float(map_width_ - 2), max_y = float(map_height_ - 2);
-#pragma GCC ivdep
-  for (int k = 0; k < kLanes; ++k) {
-    const float x = std::min(std::max(u[k] + float(kMapMargin), 0.0f), max_x);
-    const float y = std::min(std::max(v[k] + float(kMapMargin), 0.0f), max_y);
-    const int i = int(x), j = int(y);
-    const float fx = x - float(i), fy = y - float(j);
-    const int a = (j * map_width_ + i) * 2, b = a + map_width_ * 2;
-    nx[k] = (1 - fy) * ((1 - fx) * map[a] + fx * map[a + 2]) + fy * ((1 - fx) * map[b] + fx * map[b + 2]);
-    ny[k] = (1 - fy) * ((1 - fx) * map[a + 1] + fx * map[a + 3]) + fy * ((1 - fx) * map[b + 1] + fx * map[b + 3]);
   }
 }
 
@@ -232,6 +247,11 @@ void FrameRenderer::render(int frame, LinearImage& image) const {
         for (int col = 0; col < 3; ++col) k[3 + 3 * col + r] = float(rot(r, col));
       }
     }
+    for (int j = 0; j < MotionTable::kSegments; ++j)
+      for (int c = 0; c < 12; ++c) {
+        motion.base[c][j] = motion.knots[j][c];
+        motion.delta[c][j] = motion.knots[j + 1][c] - motion.knots[j][c];
+      }
     motion.active = true;
   }
   const int tile = std::max(4, d.render.tile_size_px / 4 * 4);
@@ -438,7 +458,6 @@ void FrameRenderer::render_tile(int frame, const PinholeCamera& cam, const Frame
   GroundLookup lookup;
   int lookup_lane[kPacket];
 
-  static_assert(kPacket == kLanes, "one packet is one set of lanes");
   const DenormalsAreZero denormals_are_zero;
   const RTCScene shadow_scene = scene_.shadow_handle();
   // Philox counters and words for one packet's samples (see below).
@@ -472,6 +491,14 @@ void FrameRenderer::render_tile(int frame, const PinholeCamera& cam, const Frame
         valid[k] = (x < x1 && y < y1) ? -1 : 0;
         pixel[k] = uint32_t(y) * uint32_t(width) + uint32_t(x);
       }
+      // The lens at each lane's pixel (a lane past the edge uses the last pixel).
+      float lens[kLensFields][kPacket];
+      if (distorted)
+        for (int k = 0; k < kPacket; ++k) {
+          const int x = std::min(px + (k & 3), width - 1), y = std::min(py + (k >> 2), height - 1);
+          const float* m = &lens_map_[(size_t(y) * width + x) * kLensFields];
+          for (int i = 0; i < kLensFields; ++i) lens[i][k] = m[i];
+        }
       // One Philox draw per lane gives two samples' pixel jitter and sun-disc
       // numbers (16 bits each: 1/65536 of a stratum); one more gives eight
       // samples' times in the exposure. All of the packet's draws at once.
@@ -514,7 +541,14 @@ void FrameRenderer::render_tile(int frame, const PinholeCamera& cam, const Frame
           disc_v[k] = unit16(words[3][k], half);
         }
         float nx[kPacket], ny[kPacket];
-        if (distorted) undistort_lanes(sample_u, sample_v, nx, ny);
+        if (distorted) {
+#pragma GCC ivdep
+          for (int k = 0; k < kPacket; ++k) {
+            const float du = sample_u[k] - float(px + (k & 3)), dv = sample_v[k] - float(py + (k >> 2));
+            nx[k] = lens[0][k] + lens[2][k] * du + lens[3][k] * dv;
+            ny[k] = lens[1][k] + lens[4][k] * du + lens[5][k] * dv;
+          }
+        }
         if (motion.active) {
           // Each sample at its own time in the exposure (and, with a rolling
           // shutter, its row's readout time): its own camera pose, from the
@@ -537,15 +571,13 @@ void FrameRenderer::render_tile(int frame, const PinholeCamera& cam, const Frame
             knot_j[k] = std::min(int(a), MotionTable::kKnots - 2);
             knot_f[k] = a - float(knot_j[k]);
           }
+          float pose[12][kPacket];
+          interpolate_pose(motion, knot_j, knot_f, pose);
 #pragma GCC ivdep
           for (int k = 0; k < kPacket; ++k) {
-            const float* p = motion.knots[knot_j[k]];
-            const float* q = motion.knots[knot_j[k] + 1];
-            const float f = knot_f[k];
             for (int c = 0; c < 3; ++c) {
-              ray_org[c][k] = p[c] + f * (q[c] - p[c]);
-              ray_dir[c][k] = (p[3 + c] + f * (q[3 + c] - p[3 + c])) * nx[k] +
-                              (p[6 + c] + f * (q[6 + c] - p[6 + c])) * ny[k] + (p[9 + c] + f * (q[9 + c] - p[9 + c]));
+              ray_org[c][k] = pose[c][k];
+              ray_dir[c][k] = pose[3 + c][k] * nx[k] + pose[6 + c][k] * ny[k] + pose[9 + c][k];
             }
           }
           for (int k = 0; k < kPacket; ++k) {

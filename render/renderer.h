@@ -37,9 +37,13 @@ struct FrameExposure {
 // rolling shutter). Each knot: origin (3), then camera x, y, z axes (3 each).
 struct MotionTable {
   static constexpr int kKnots = 17;
+  static constexpr int kSegments = kKnots - 1;  // 16: one SIMD register of floats
   bool active = false;
   double t0 = 0.0, span = 0.0, mid = 0.0, shutter = 0.0, readout = 0.0;
   float knots[kKnots][12] = {};
+  // The same by component: segment j runs from base[c][j] by delta[c][j].
+  alignas(64) float base[12][kSegments] = {};
+  alignas(64) float delta[12][kSegments] = {};
 };
 
 class FrameRenderer {
@@ -69,14 +73,10 @@ class FrameRenderer {
   const RayScene& scene_;
   SkyLight sky_;
   WindModel wind_;
-  // Lens undistortion, precomputed at every pixel (with a margin for the pixel
-  // filter) and interpolated per sample: normalised (x, y) pairs.
-  std::vector<float> undistort_map_;
-  int map_width_ = 0, map_height_ = 0;
-  static constexpr int kMapMargin = 6;
-  // Undistorted normalised coordinates of kLanes sample positions (pixels).
-  static constexpr int kLanes = 16;  // one Embree packet
-  void undistort_lanes(const float* u, const float* v, float* nx, float* ny) const;
+  // Lens undistortion at every pixel: the undistorted normalised centre (x, y)
+  // and its derivatives d/du, d/dv (dx/du, dx/dv, dy/du, dy/dv).
+  static constexpr int kLensFields = 6;
+  std::vector<float> lens_map_;
   double horizontal_lux_ = 1.0;  // sun and sky on a horizontal plane
   Rgb balance_ = Rgb::Ones();    // white balance
   Rgb airlight_;                 // fog's airlight radiance (cd/m^2)
