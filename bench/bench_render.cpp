@@ -107,7 +107,7 @@ void BM_RenderCommandAllEffects(benchmark::State& state) {
   const std::string axis_line = "  fov_axis: diagonal";
   text.replace(text.find(axis_line), axis_line.size(), axis_line + "\n  distortion: {k1: -0.08, k2: 0.01}");
   text += R"(wind: {mean_mps: 6.5, direction_deg: 30}
-exposure: {mode: manual, shutter_s: 0.01, iso: 400, rolling_shutter_s: 0.02}
+exposure: {mode: auto, rolling_shutter_s: 0.02}
 sensor: {noise: true}
 atmosphere: {fog_visibility_m: 800}
 distractors: {discs: 2, rings: 1, decoys: 1, poles: 2, paint_lines: 1, area_radius_m: 10}

@@ -27,6 +27,16 @@ Eigen::Vector2d LensDistortion::undistort(const Eigen::Vector2d& d) const {
   return p;
 }
 
+Eigen::Matrix2d LensDistortion::jacobian(const Eigen::Vector2d& u) const {
+  const double x = u.x(), y = u.y(), r2 = x * x + y * y;
+  const double radial = 1.0 + k1 * r2 + k2 * r2 * r2;
+  const double slope = 2.0 * (k1 + 2.0 * k2 * r2);  // d radial / d(x or y), over x or y
+  Eigen::Matrix2d j;
+  j << radial + slope * x * x + 2.0 * p1 * y + 6.0 * p2 * x, slope * x * y + 2.0 * p1 * x + 2.0 * p2 * y,
+      slope * x * y + 2.0 * p1 * x + 2.0 * p2 * y, radial + slope * y * y + 6.0 * p1 * y + 2.0 * p2 * x;
+  return j;
+}
+
 double CameraIntrinsics::focal_px() const {
   double half_extent = 0.0;
   switch (fov_axis) {

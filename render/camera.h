@@ -22,6 +22,8 @@ struct LensDistortion {
   // Inverse by fixed-point iteration (converges for the mild distortion of
   // drone cameras, |k1| < 0.5); exact to ~1e-9 after 20 steps.
   Eigen::Vector2d undistort(const Eigen::Vector2d& distorted) const;
+  // d distorted / d undistorted at an undistorted point (analytic).
+  Eigen::Matrix2d jacobian(const Eigen::Vector2d& undistorted) const;
 };
 
 struct CameraIntrinsics {

@@ -123,20 +123,17 @@ FrameRenderer::FrameRenderer(const RayScene& scene)
   airlight_ /= 8.0;
   const CameraIntrinsics& k = scene.description().camera;
   if (k.distortion.enabled()) {
-    // Per pixel: the undistorted normalised position of its centre and the
-    // derivatives by central differences (half a pixel either side). A sample
-    // within the filter radius is then n0 + J (offset): the distortion's
-    // curvature over a pixel is below 1e-3 px.
+    // Per pixel: the undistorted normalised position of its centre and its
+    // derivatives (the inverse of the distortion's Jacobian there, per pixel).
+    // A sample within the filter radius is then n0 + J (offset): the
+    // distortion's curvature over a pixel is below 1e-3 px.
     lens_map_.resize(size_t(k.width) * k.height * kLensFields);
     const double f = k.focal_px();
-    auto undistort = [&](double u, double v) {
-      return k.distortion.undistort(Eigen::Vector2d((u - k.cx()) / f, (v - k.cy()) / f));
-    };
     tbb::parallel_for(0, k.height, [&](int y) {
       for (int x = 0; x < k.width; ++x) {
-        const Eigen::Vector2d n0 = undistort(x, y);
-        const Eigen::Vector2d du = undistort(x + 0.5, y) - undistort(x - 0.5, y);
-        const Eigen::Vector2d dv = undistort(x, y + 0.5) - undistort(x, y - 0.5);
+        const Eigen::Vector2d n0 = k.distortion.undistort(Eigen::Vector2d((x - k.cx()) / f, (y - k.cy()) / f));
+        const Eigen::Matrix2d inverse = k.distortion.jacobian(n0).inverse() / f;
+        const Eigen::Vector2d du = inverse.col(0), dv = inverse.col(1);
         float* m = &lens_map_[(size_t(y) * k.width + x) * kLensFields];
         m[0] = float(n0.x());
         m[1] = float(n0.y());

@@ -79,6 +79,22 @@ TEST(LensDistortion, UndistortInvertsDistort) {
   EXPECT_FALSE(LensDistortion{}.enabled());
 }
 
+TEST(LensDistortion, JacobianIsTheDerivativeOfDistort) {
+  LensDistortion d = barrel();
+  d.p1 = 0.002;
+  d.p2 = -0.001;
+  const double h = 1e-6;
+  for (double x : {-0.9, 0.0, 0.45})
+    for (double y : {-0.5, 0.2}) {
+      const Eigen::Vector2d p(x, y);
+      const Eigen::Matrix2d j = d.jacobian(p);
+      const Eigen::Vector2d dx = (d.distort(p + Eigen::Vector2d(h, 0)) - d.distort(p - Eigen::Vector2d(h, 0))) / (2 * h);
+      const Eigen::Vector2d dy = (d.distort(p + Eigen::Vector2d(0, h)) - d.distort(p - Eigen::Vector2d(0, h))) / (2 * h);
+      EXPECT_LT((j.col(0) - dx).norm(), 1e-7) << x << ", " << y;
+      EXPECT_LT((j.col(1) - dy).norm(), 1e-7) << x << ", " << y;
+    }
+}
+
 // A straight paint line on the ground, seen through a barrel lens, must bend
 // exactly as the Brown-Conrady formula says.
 TEST(LensDistortion, StraightLineProjectsWhereTheFormulaSays) {
