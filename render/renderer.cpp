@@ -123,24 +123,17 @@ FrameRenderer::FrameRenderer(const RayScene& scene)
   airlight_ /= 8.0;
   const CameraIntrinsics& k = scene.description().camera;
   if (k.distortion.enabled()) {
-    // Per pixel: the undistorted normalised position of its centre and its
-    // derivatives (the inverse of the distortion's Jacobian there, per pixel).
-    // A sample within the filter radius is then n0 + J (offset): the
-    // distortion's curvature over a pixel is below 1e-3 px.
-    lens_map_.resize(size_t(k.width) * k.height * kLensFields);
+    // Per pixel: the undistorted normalised position of its centre. A sample
+    // within the filter radius is that plus the inverse of the distortion's
+    // Jacobian times its offset (in render_tile): the distortion's curvature
+    // over a pixel is below 1e-3 px.
+    lens_map_.resize(size_t(k.width) * k.height * 2);
     const double f = k.focal_px();
     tbb::parallel_for(0, k.height, [&](int y) {
       for (int x = 0; x < k.width; ++x) {
         const Eigen::Vector2d n0 = k.distortion.undistort(Eigen::Vector2d((x - k.cx()) / f, (y - k.cy()) / f));
-        const Eigen::Matrix2d inverse = k.distortion.jacobian(n0).inverse() / f;
-        const Eigen::Vector2d du = inverse.col(0), dv = inverse.col(1);
-        float* m = &lens_map_[(size_t(y) * k.width + x) * kLensFields];
-        m[0] = float(n0.x());
-        m[1] = float(n0.y());
-        m[2] = float(du.x());
-        m[3] = float(dv.x());
-        m[4] = float(du.y());
-        m[5] = float(dv.y());
+        lens_map_[(size_t(y) * k.width + x) * 2] = float(n0.x());
+        lens_map_[(size_t(y) * k.width + x) * 2 + 1] = float(n0.y());
       }
     });
   }
@@ -308,18 +301,25 @@ void FrameRenderer::add_sensor_noise(int frame, double iso, LinearImage& image) 
   // 30 electrons up, shot plus read noise is the Gaussian N(n, n + read^2)
   // (the Poisson's normal limit, variance error under 1 %); below, Knuth's
   // exact Poisson draw plus the Gaussian read noise.
+  constexpr int kChunk = 4 * kPacket;  // pixels per Philox call
   tbb::parallel_for(0, image.height, [&](int y) {
     const DenormalsAreZero denormals_are_zero;
+    uint32_t counter[kChunk], zero[kChunk] = {}, words[4][kChunk];
     for (int x0 = 0; x0 < width; x0 += kPacket) {
       const int count = std::min(kPacket, width - x0);
       const uint32_t first = uint32_t(y) * uint32_t(width) + uint32_t(x0);
+      const int lane0 = x0 % kChunk;  // this packet's place in the chunk
+      if (lane0 == 0) {
+        // Lanes past the row's end are drawn and never used.
+        for (int k = 0; k < kChunk; ++k) counter[k] = first + uint32_t(k);
+        philox_words_lanes(seed, RandomStream::kSensorNoise, uint32_t(frame), counter, zero, kChunk, words[0],
+                           words[1], words[2], words[3]);
+      }
       float u[4][kPacket];
 #pragma GCC ivdep
-      for (int k = 0; k < kPacket; ++k) {
-        const auto w = philox_words(seed, RandomStream::kSensorNoise, uint32_t(frame), first + uint32_t(k), 0);
+      for (int k = 0; k < kPacket; ++k)
         // 24 bits, centred in their interval: never 0, so the log is finite.
-        for (int i = 0; i < 4; ++i) u[i][k] = (float(w[i] >> 8) + 0.5f) * (1.0f / 16777216.0f);
-      }
+        for (int i = 0; i < 4; ++i) u[i][k] = (float(words[i][lane0 + k] >> 8) + 0.5f) * (1.0f / 16777216.0f);
       float gauss[3][kPacket];
       gaussians_lanes(u, gauss);
       float* pixels = &image.rgb[size_t(first) * 3];
@@ -419,6 +419,9 @@ void FrameRenderer::render_tile(int frame, const PinholeCamera& cam, const Frame
   const unsigned decals_geom = scene_.decals_geometry();
   const float inf = std::numeric_limits<float>::infinity();
   const bool distorted = d.camera.distortion.enabled();
+  const float* lens_map = lens_map_.data();
+  const float lens_k1 = float(d.camera.distortion.k1), lens_k2 = float(d.camera.distortion.k2);
+  const float lens_p1 = float(d.camera.distortion.p1), lens_p2 = float(d.camera.distortion.p2);
   // The exposure's timing relative to the first knot, in float for the lanes.
   const float time_offset = float(motion.mid - motion.t0), shutter = float(motion.shutter);
   const float readout_s = float(motion.readout), inv_span = float(1.0 / std::max(motion.span, 1e-12));
@@ -488,14 +491,34 @@ void FrameRenderer::render_tile(int frame, const PinholeCamera& cam, const Frame
         valid[k] = (x < x1 && y < y1) ? -1 : 0;
         pixel[k] = uint32_t(y) * uint32_t(width) + uint32_t(x);
       }
-      // The lens at each lane's pixel (a lane past the edge uses the last pixel).
-      float lens[kLensFields][kPacket];
-      if (distorted)
-        for (int k = 0; k < kPacket; ++k) {
-          const int x = std::min(px + (k & 3), width - 1), y = std::min(py + (k >> 2), height - 1);
-          const float* m = &lens_map_[(size_t(y) * width + x) * kLensFields];
-          for (int i = 0; i < kLensFields; ++i) lens[i][k] = m[i];
+      // The lens at each lane's pixel (a lane past the edge uses the last pixel):
+      // its undistorted centre, and the derivatives there by the inverse of the
+      // distortion's Jacobian (LensDistortion::jacobian, in float lanes).
+      float lens_x[kPacket], lens_y[kPacket], lens_xu[kPacket], lens_xv[kPacket], lens_yu[kPacket], lens_yv[kPacket];
+      if (distorted) {
+        for (int row = 0; row < 4; ++row) {
+          const float* m = lens_map + size_t(std::min(py + row, height - 1)) * width * 2;
+          for (int col = 0; col < 4; ++col) {
+            const int x = std::min(px + col, width - 1);
+            lens_x[4 * row + col] = m[2 * x];
+            lens_y[4 * row + col] = m[2 * x + 1];
+          }
         }
+#pragma GCC ivdep
+        for (int k = 0; k < kPacket; ++k) {
+          const float x = lens_x[k], y = lens_y[k], r2 = x * x + y * y;
+          const float radial = 1.0f + lens_k1 * r2 + lens_k2 * r2 * r2;
+          const float slope = 2.0f * (lens_k1 + 2.0f * lens_k2 * r2);
+          const float a = radial + slope * x * x + 2.0f * lens_p1 * y + 6.0f * lens_p2 * x;
+          const float b = slope * x * y + 2.0f * lens_p1 * x + 2.0f * lens_p2 * y;
+          const float d = radial + slope * y * y + 6.0f * lens_p1 * y + 2.0f * lens_p2 * x;
+          const float scale = inv_f / (a * d - b * b);  // the Jacobian is symmetric
+          lens_xu[k] = d * scale;
+          lens_xv[k] = -b * scale;
+          lens_yu[k] = -b * scale;
+          lens_yv[k] = a * scale;
+        }
+      }
       // One Philox draw per lane gives two samples' pixel jitter and sun-disc
       // numbers (16 bits each: 1/65536 of a stratum); one more gives eight
       // samples' times in the exposure. All of the packet's draws at once.
@@ -542,8 +565,8 @@ void FrameRenderer::render_tile(int frame, const PinholeCamera& cam, const Frame
 #pragma GCC ivdep
           for (int k = 0; k < kPacket; ++k) {
             const float du = sample_u[k] - float(px + (k & 3)), dv = sample_v[k] - float(py + (k >> 2));
-            nx[k] = lens[0][k] + lens[2][k] * du + lens[3][k] * dv;
-            ny[k] = lens[1][k] + lens[4][k] * du + lens[5][k] * dv;
+            nx[k] = lens_x[k] + lens_xu[k] * du + lens_xv[k] * dv;
+            ny[k] = lens_y[k] + lens_yu[k] * du + lens_yv[k] * dv;
           }
         }
         if (motion.active) {

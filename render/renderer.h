@@ -73,9 +73,7 @@ class FrameRenderer {
   const RayScene& scene_;
   SkyLight sky_;
   WindModel wind_;
-  // Lens undistortion at every pixel: the undistorted normalised centre (x, y)
-  // and its derivatives d/du, d/dv (dx/du, dx/dv, dy/du, dy/dv).
-  static constexpr int kLensFields = 6;
+  // Lens undistortion at every pixel: the undistorted normalised centre (x, y).
   std::vector<float> lens_map_;
   double horizontal_lux_ = 1.0;  // sun and sky on a horizontal plane
   Rgb balance_ = Rgb::Ones();    // white balance
