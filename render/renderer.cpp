@@ -56,6 +56,27 @@ inline void interpolate_pose(const MotionTable& motion, const int* j, const floa
 #endif
 }
 
+// Whether any valid lane's ray (from t = 0 on) meets the box: the slab test,
+// branch-free. A ray parallel to a slab gives an infinite or NaN bound there,
+// which the min/max keep conservative (NaN compares false: the lane counts).
+inline bool rays_may_hit_box(const int* valid, const float* ox, const float* oy, const float* oz, const float* dx,
+                             const float* dy, const float* dz, const float* lo, const float* hi) {
+  int any = 0;
+#pragma GCC ivdep
+  for (int k = 0; k < kPacket; ++k) {
+    const float o[3] = {ox[k], oy[k], oz[k]}, d[3] = {dx[k], dy[k], dz[k]};
+    float near = 0.0f, far = std::numeric_limits<float>::infinity();
+    for (int c = 0; c < 3; ++c) {
+      const float inv = 1.0f / d[c];
+      const float a = (lo[c] - o[c]) * inv, b = (hi[c] - o[c]) * inv;
+      near = std::max(near, std::min(a, b));
+      far = std::min(far, std::max(a, b));
+    }
+    any |= (valid[k] != 0) & !(near > far);
+  }
+  return any != 0;
+}
+
 // Maps a uniform number to the tent filter on [-1, 1] (inverse CDF).
 inline float tent_offset(float u) {
   const bool low = u < 0.5f;
@@ -460,6 +481,20 @@ void FrameRenderer::render_tile(int frame, const PinholeCamera& cam, const Frame
 
   const DenormalsAreZero denormals_are_zero;
   const RTCScene shadow_scene = scene_.shadow_handle();
+  // The shadow casters' box, a little enlarged: a packet whose shadow rays all
+  // miss it cannot be occluded, and skips the call into Embree.
+  float casters_min[3] = {0, 0, 0}, casters_max[3] = {0, 0, 0};
+  if (shadow_scene) {
+    RTCBounds bounds;
+    rtcGetSceneBounds(shadow_scene, &bounds);
+    const float lo[3] = {bounds.lower_x, bounds.lower_y, bounds.lower_z};
+    const float hi[3] = {bounds.upper_x, bounds.upper_y, bounds.upper_z};
+    for (int c = 0; c < 3; ++c) {
+      const float margin = 1e-3f * std::max(1.0f, hi[c] - lo[c]);
+      casters_min[c] = lo[c] - margin;
+      casters_max[c] = hi[c] + margin;
+    }
+  }
   // Philox counters and words for one packet's samples (see below).
   const int sample_calls = (spp + 1) / 2, time_calls = (spp + 7) / 8;
   std::vector<uint32_t> draw_pixel(size_t(sample_calls) * kPacket), draw_index(size_t(sample_calls) * kPacket);
@@ -730,7 +765,10 @@ void FrameRenderer::render_tile(int frame, const PinholeCamera& cam, const Frame
             albedo[2][k] = ground[2][k] = gb[i];
           }
         }
-        if (shadows && shadow_scene) rtcOccluded16(shadow_valid, shadow_scene, &shadow_context, &shadow);
+        if (shadows && shadow_scene &&
+            rays_may_hit_box(shadow_valid, shadow.org_x, shadow.org_y, shadow.org_z, shadow.dir_x, shadow.dir_y,
+                             shadow.dir_z, casters_min, casters_max))
+          rtcOccluded16(shadow_valid, shadow_scene, &shadow_context, &shadow);
         if (drone_shadow) {
           // The drone's body, a box just above the camera, by the slab test,
           // branch-free over the lanes.
