@@ -77,6 +77,62 @@ inline bool rays_may_hit_box(const int* valid, const float* ox, const float* oy,
   return any != 0;
 }
 
+// Through the lens at 16 pixel positions: the undistorted normalised
+// coordinates (x, y), and their derivatives per pixel (xu = dx/du, ...).
+struct LensLanes {
+  float x[kPacket], y[kPacket], xu[kPacket], xv[kPacket], yu[kPacket], yv[kPacket];
+};
+
+// Brown-Conrady inverted by Newton's method in float lanes: from the distorted
+// point itself, six steps reach float precision for the lenses the scene
+// format allows where the model is invertible. A lane whose residual stays
+// above 1e-6 (about 1e-3 px) takes LensDistortion::undistort in double. The
+// derivatives are the inverse of the distortion's Jacobian at the result.
+inline void undistort_lanes(const LensDistortion& lens, float cx, float cy, float inv_f, const float* u,
+                            const float* v, LensLanes& out) {
+  const float k1 = float(lens.k1), k2 = float(lens.k2), p1 = float(lens.p1), p2 = float(lens.p2);
+  float target_x[kPacket], target_y[kPacket], a[kPacket], b[kPacket], d[kPacket], residual[kPacket];
+  for (int k = 0; k < kPacket; ++k) {
+    out.x[k] = target_x[k] = (u[k] - cx) * inv_f;
+    out.y[k] = target_y[k] = (v[k] - cy) * inv_f;
+  }
+  for (int step = 0; step <= 6; ++step) {
+    const bool update = step < 6;  // the last pass only measures
+#pragma GCC ivdep
+    for (int k = 0; k < kPacket; ++k) {
+      const float x = out.x[k], y = out.y[k], r2 = x * x + y * y;
+      const float radial = 1.0f + k1 * r2 + k2 * r2 * r2;
+      const float slope = 2.0f * (k1 + 2.0f * k2 * r2);
+      const float fx = x * radial + 2.0f * p1 * x * y + p2 * (r2 + 2.0f * x * x) - target_x[k];
+      const float fy = y * radial + p1 * (r2 + 2.0f * y * y) + 2.0f * p2 * x * y - target_y[k];
+      // The Jacobian [a b; b d] (LensDistortion::jacobian) and its inverse.
+      a[k] = radial + slope * x * x + 2.0f * p1 * y + 6.0f * p2 * x;
+      b[k] = slope * x * y + 2.0f * p1 * x + 2.0f * p2 * y;
+      d[k] = radial + slope * y * y + 6.0f * p1 * y + 2.0f * p2 * x;
+      residual[k] = std::max(std::abs(fx), std::abs(fy));
+      const float inv_det = 1.0f / (a[k] * d[k] - b[k] * b[k]);
+      out.x[k] = update ? x - (d[k] * fx - b[k] * fy) * inv_det : x;
+      out.y[k] = update ? y - (a[k] * fy - b[k] * fx) * inv_det : y;
+    }
+  }
+  for (int k = 0; k < kPacket; ++k) {
+    if (!(residual[k] <= 1e-6f)) {  // NaN too
+      const Eigen::Vector2d n = lens.undistort(Eigen::Vector2d(target_x[k], target_y[k]));
+      const Eigen::Matrix2d j = lens.jacobian(n);
+      out.x[k] = float(n.x());
+      out.y[k] = float(n.y());
+      a[k] = float(j(0, 0));
+      b[k] = float(j(0, 1));
+      d[k] = float(j(1, 1));
+    }
+    const float scale = inv_f / (a[k] * d[k] - b[k] * b[k]);
+    out.xu[k] = d[k] * scale;
+    out.xv[k] = -b[k] * scale;
+    out.yu[k] = -b[k] * scale;
+    out.yv[k] = a[k] * scale;
+  }
+}
+
 // Maps a uniform number to the tent filter on [-1, 1] (inverse CDF).
 inline float tent_offset(float u) {
   const bool low = u < 0.5f;
@@ -142,22 +198,6 @@ FrameRenderer::FrameRenderer(const RayScene& scene)
                                                    std::sin(el)));
   }
   airlight_ /= 8.0;
-  const CameraIntrinsics& k = scene.description().camera;
-  if (k.distortion.enabled()) {
-    // Per pixel: the undistorted normalised position of its centre. A sample
-    // within the filter radius is that plus the inverse of the distortion's
-    // Jacobian times its offset (in render_tile): the distortion's curvature
-    // over a pixel is below 1e-3 px.
-    lens_map_.resize(size_t(k.width) * k.height * 2);
-    const double f = k.focal_px();
-    tbb::parallel_for(0, k.height, [&](int y) {
-      for (int x = 0; x < k.width; ++x) {
-        const Eigen::Vector2d n0 = k.distortion.undistort(Eigen::Vector2d((x - k.cx()) / f, (y - k.cy()) / f));
-        lens_map_[(size_t(y) * k.width + x) * 2] = float(n0.x());
-        lens_map_[(size_t(y) * k.width + x) * 2 + 1] = float(n0.y());
-      }
-    });
-  }
 }
 
 FrameExposure FrameRenderer::exposure(int frame) const {
@@ -440,9 +480,6 @@ void FrameRenderer::render_tile(int frame, const PinholeCamera& cam, const Frame
   const unsigned decals_geom = scene_.decals_geometry();
   const float inf = std::numeric_limits<float>::infinity();
   const bool distorted = d.camera.distortion.enabled();
-  const float* lens_map = lens_map_.data();
-  const float lens_k1 = float(d.camera.distortion.k1), lens_k2 = float(d.camera.distortion.k2);
-  const float lens_p1 = float(d.camera.distortion.p1), lens_p2 = float(d.camera.distortion.p2);
   // The exposure's timing relative to the first knot, in float for the lanes.
   const float time_offset = float(motion.mid - motion.t0), shutter = float(motion.shutter);
   const float readout_s = float(motion.readout), inv_span = float(1.0 / std::max(motion.span, 1e-12));
@@ -526,33 +563,17 @@ void FrameRenderer::render_tile(int frame, const PinholeCamera& cam, const Frame
         valid[k] = (x < x1 && y < y1) ? -1 : 0;
         pixel[k] = uint32_t(y) * uint32_t(width) + uint32_t(x);
       }
-      // The lens at each lane's pixel (a lane past the edge uses the last pixel):
-      // its undistorted centre, and the derivatives there by the inverse of the
-      // distortion's Jacobian (LensDistortion::jacobian, in float lanes).
-      float lens_x[kPacket], lens_y[kPacket], lens_xu[kPacket], lens_xv[kPacket], lens_yu[kPacket], lens_yv[kPacket];
+      // The lens at each lane's pixel centre: where its ray points (undistorted
+      // normalised coordinates) and how that moves per pixel of offset, for
+      // the samples around the centre.
+      LensLanes lens;
       if (distorted) {
-        for (int row = 0; row < 4; ++row) {
-          const float* m = lens_map + size_t(std::min(py + row, height - 1)) * width * 2;
-          for (int col = 0; col < 4; ++col) {
-            const int x = std::min(px + col, width - 1);
-            lens_x[4 * row + col] = m[2 * x];
-            lens_y[4 * row + col] = m[2 * x + 1];
-          }
-        }
-#pragma GCC ivdep
+        float centre_x[kPacket], centre_y[kPacket];
         for (int k = 0; k < kPacket; ++k) {
-          const float x = lens_x[k], y = lens_y[k], r2 = x * x + y * y;
-          const float radial = 1.0f + lens_k1 * r2 + lens_k2 * r2 * r2;
-          const float slope = 2.0f * (lens_k1 + 2.0f * lens_k2 * r2);
-          const float a = radial + slope * x * x + 2.0f * lens_p1 * y + 6.0f * lens_p2 * x;
-          const float b = slope * x * y + 2.0f * lens_p1 * x + 2.0f * lens_p2 * y;
-          const float d = radial + slope * y * y + 6.0f * lens_p1 * y + 2.0f * lens_p2 * x;
-          const float scale = inv_f / (a * d - b * b);  // the Jacobian is symmetric
-          lens_xu[k] = d * scale;
-          lens_xv[k] = -b * scale;
-          lens_yu[k] = -b * scale;
-          lens_yv[k] = a * scale;
+          centre_x[k] = float(px + (k & 3));
+          centre_y[k] = float(py + (k >> 2));
         }
+        undistort_lanes(d.camera.distortion, cx, cy, inv_f, centre_x, centre_y, lens);
       }
       // One Philox draw per lane gives two samples' pixel jitter and sun-disc
       // numbers (16 bits each: 1/65536 of a stratum); one more gives eight
@@ -600,8 +621,8 @@ void FrameRenderer::render_tile(int frame, const PinholeCamera& cam, const Frame
 #pragma GCC ivdep
           for (int k = 0; k < kPacket; ++k) {
             const float du = sample_u[k] - float(px + (k & 3)), dv = sample_v[k] - float(py + (k >> 2));
-            nx[k] = lens_x[k] + lens_xu[k] * du + lens_xv[k] * dv;
-            ny[k] = lens_y[k] + lens_yu[k] * du + lens_yv[k] * dv;
+            nx[k] = lens.x[k] + lens.xu[k] * du + lens.xv[k] * dv;
+            ny[k] = lens.y[k] + lens.yu[k] * du + lens.yv[k] * dv;
           }
         }
         if (motion.active) {

@@ -73,8 +73,6 @@ class FrameRenderer {
   const RayScene& scene_;
   SkyLight sky_;
   WindModel wind_;
-  // Lens undistortion at every pixel: the undistorted normalised centre (x, y).
-  std::vector<float> lens_map_;
   double horizontal_lux_ = 1.0;  // sun and sky on a horizontal plane
   Rgb balance_ = Rgb::Ones();    // white balance
   Rgb airlight_;                 // fog's airlight radiance (cd/m^2)
