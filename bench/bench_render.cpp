@@ -97,17 +97,21 @@ void BM_RenderCommand(benchmark::State& state) { time_render_command(state, "", 
 BENCHMARK(BM_RenderCommand)->Unit(benchmark::kMillisecond)->UseRealTime()->Iterations(1);
 
 // The same command with every camera effect on (the camera-effects issue):
-// motion blur (each of the 4 samples at its own time in the shutter), a
-// rolling shutter, wind jitter, auto exposure, sensor noise, fog, lens
-// distortion, distractors and the drone's shadow.
+// motion blur (a 10 ms shutter, each of the 4 samples at its own time), a
+// 20 ms rolling shutter, wind jitter, sensor noise, fog, lens distortion,
+// distractors and the drone's shadow. 1/100 s at ISO 100 in the afternoon sun
+// needs an ND64 filter (exposure_ev -6), or the frames would be white.
 void BM_RenderCommandAllEffects(benchmark::State& state) {
   const auto scene_path = std::filesystem::temp_directory_path() / "ldy_bench_effects.yaml";
   // The default scene plus the effects; the lens goes into its camera section.
   std::string text = tools::builtin_default_scene();
-  const std::string axis_line = "  fov_axis: diagonal";
-  text.replace(text.find(axis_line), axis_line.size(), axis_line + "\n  distortion: {k1: -0.08, k2: 0.01}");
+  auto insert_after = [&](const std::string& line, const std::string& added) {
+    text.replace(text.find(line), line.size(), line + "\n" + added);
+  };
+  insert_after("  fov_axis: diagonal", "  distortion: {k1: -0.08, k2: 0.01}");
+  insert_after("  samples_per_pixel: 4", "  exposure_ev: -6");
   text += R"(wind: {mean_mps: 6.5, direction_deg: 30}
-exposure: {mode: auto, rolling_shutter_s: 0.02}
+exposure: {mode: manual, shutter_s: 0.01, iso: 100, rolling_shutter_s: 0.02}
 sensor: {noise: true}
 atmosphere: {fog_visibility_m: 800}
 distractors: {discs: 2, rings: 1, decoys: 1, poles: 2, paint_lines: 1, area_radius_m: 10}

@@ -11,10 +11,12 @@
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <optional>
 
 #include <nlohmann/json.hpp>
 
 #include "tests/test_files.h"
+#include "scenes/scene_loader.h"
 #include "tools/render_command.h"
 #include "tools/track_command.h"
 
@@ -29,6 +31,7 @@ struct Expectation {
   double max_mean_center_error_px;
   double max_median_direction_error_deg;  // < 0: the direction is not asked (small boxes)
   double min_direction_known;        // share of frames with a direction, when asked
+  int seeds = 1;                     // renderings pooled: the scene's seed and the next ones
 };
 
 void PrintTo(const Expectation& e, std::ostream* os) { *os << e.sequence; }
@@ -39,12 +42,15 @@ struct Tracked {
   std::vector<annotations::FrameRecord> truth;
 };
 
-Tracked render_and_track(const std::string& name, const std::string& method = "ldy") {
-  const fs::path dir = ldy::testing::fresh_dir("seq_" + name + "_" + method);
+Tracked render_and_track(const std::string& name, const std::string& method = "ldy",
+                         std::optional<uint64_t> seed = std::nullopt) {
+  const std::string tag = seed ? "_" + std::to_string(*seed) : "";
+  const fs::path dir = ldy::testing::fresh_dir("seq_" + name + "_" + method + tag);
   tools::RenderOptions render;
   render.scene_path = std::string(LDY_SOURCE_DIR) + "/tests/tracker/sequences/" + name + ".yaml";
   render.out_dir = (dir / "frames").string();
   render.quiet = true;
+  render.seed = seed;
   EXPECT_EQ(tools::run_render(render), 0);
   tools::TrackOptions track;
   track.model = std::string(LDY_SOURCE_DIR) + "/models/lightdenseyolo.onnx";
@@ -58,9 +64,9 @@ Tracked render_and_track(const std::string& name, const std::string& method = "l
   for (std::string line; std::getline(in, line);) t.lines.push_back(nlohmann::json::parse(line));
   t.truth = annotations::read_records((fs::path(render.out_dir) / "groundtruth.jsonl").string());
   if (std::getenv("LDY_PRINT_FIGURES"))
-    std::printf("[figures] %s %s: recall %.3f, centre error mean %.2f median %.2f px, direction error median %.2f deg "
+    std::printf("[figures] %s%s %s: recall %.3f, centre error mean %.2f median %.2f px, direction error median %.2f deg "
                 "known %.2f, false outputs %d, %d frames\n",
-                name.c_str(), method.c_str(), t.summary.recall(), t.summary.mean_center_error_px(),
+                name.c_str(), tag.c_str(), method.c_str(), t.summary.recall(), t.summary.mean_center_error_px(),
                 t.summary.median_center_error_px(), t.summary.median_direction_error_deg(),
                 t.summary.direction_known_share(), t.summary.false_outputs, t.summary.frames);
   return t;
@@ -68,14 +74,38 @@ Tracked render_and_track(const std::string& name, const std::string& method = "l
 
 class TrackedSequence : public ::testing::TestWithParam<Expectation> {};
 
+// The summaries of several renderings as one (frames pooled).
+void pool(TrackSummary& into, const TrackSummary& more) {
+  into.frames += more.frames;
+  into.marker_frames += more.marker_frames;
+  into.found += more.found;
+  into.false_outputs += more.false_outputs;
+  into.center_errors_px.insert(into.center_errors_px.end(), more.center_errors_px.begin(), more.center_errors_px.end());
+  into.direction_errors_deg.insert(into.direction_errors_deg.end(), more.direction_errors_deg.begin(),
+                                   more.direction_errors_deg.end());
+  into.direction_asked += more.direction_asked;
+  into.total_ms += more.total_ms;
+}
+
 TEST_P(TrackedSequence, MeetsTheShippedModelsFigures) {
   const Expectation e = GetParam();
-  const Tracked t = render_and_track(e.sequence);
-  EXPECT_GE(t.summary.recall(), e.min_recall);
-  EXPECT_LE(t.summary.mean_center_error_px(), e.max_mean_center_error_px);
+  TrackSummary summary;
+  if (e.seeds == 1) {
+    summary = render_and_track(e.sequence).summary;
+  } else {
+    const uint64_t first = scenes::load_scene_file(std::string(LDY_SOURCE_DIR) + "/tests/tracker/sequences/" +
+                                                   e.sequence + ".yaml")
+                               .description.seed;
+    for (int i = 0; i < e.seeds; ++i) pool(summary, render_and_track(e.sequence, "ldy", first + uint64_t(i)).summary);
+    if (std::getenv("LDY_PRINT_FIGURES"))
+      std::printf("[figures] %s, %d seeds pooled: recall %.3f, centre error mean %.2f px\n", e.sequence, e.seeds,
+                  summary.recall(), summary.mean_center_error_px());
+  }
+  EXPECT_GE(summary.recall(), e.min_recall);
+  EXPECT_LE(summary.mean_center_error_px(), e.max_mean_center_error_px);
   if (e.max_median_direction_error_deg >= 0) {
-    EXPECT_LE(t.summary.median_direction_error_deg(), e.max_median_direction_error_deg);
-    EXPECT_GE(t.summary.direction_known_share(), e.min_direction_known);
+    EXPECT_LE(summary.median_direction_error_deg(), e.max_median_direction_error_deg);
+    EXPECT_GE(summary.direction_known_share(), e.min_direction_known);
   }
 }
 
@@ -83,13 +113,17 @@ TEST_P(TrackedSequence, MeetsTheShippedModelsFigures) {
 INSTANTIATE_TEST_SUITE_P(
     Sequences, TrackedSequence,
     // Measured with models/lightdenseyolo.onnx (step 1875), this machine:
-    //   far        recall 0.871, CLE mean 1.01 px
-    //   close      recall 1.000, CLE mean 3.22 px, direction median 0.02 deg, known on 35 % of frames
-    //   morning    recall 1.000, CLE mean 1.40 px
-    //   afternoon  recall 0.968, CLE mean 1.70 px
-    //   evening    recall 1.000, CLE mean 1.46 px
-    //   wind       recall 1.000, CLE mean 2.29 px
-    ::testing::Values(Expectation{"far", 0.75, 2.0, -1, 0}, Expectation{"close", 0.9, 5.0, 3.0, 0.25},
+    //   far        five seeds (101-105) pooled: recall 0.774, CLE mean 1.08 px. Per seed 0.710 0.871
+    //              0.645 0.871 0.774: at 14-16 px the first detection (full frame at 320) comes
+    //              after 4 to 9 frames, and after it every frame is found. One seed alone swings
+    //              by 0.2 between realisations of the same scene (seed 101 gave 0.871 before the
+    //              renderer's sample numbers changed; seed 103 gave 0.677 then).
+    //   close      recall 1.000, CLE mean 3.11 px, direction median 0.02 deg, known on 38 % of frames
+    //   morning    recall 1.000, CLE mean 1.46 px
+    //   afternoon  recall 0.968, CLE mean 1.77 px
+    //   evening    recall 1.000, CLE mean 1.55 px
+    //   wind       recall 1.000, CLE mean 2.13 px
+    ::testing::Values(Expectation{"far", 0.70, 2.0, -1, 0, 5}, Expectation{"close", 0.9, 5.0, 3.0, 0.25},
                       Expectation{"morning", 0.9, 2.5, -1, 0}, Expectation{"afternoon", 0.85, 3.0, -1, 0},
                       Expectation{"evening", 0.9, 2.5, -1, 0}, Expectation{"wind", 0.9, 3.5, -1, 0}),
     [](const ::testing::TestParamInfo<Expectation>& info) { return std::string(info.param.sequence); });
@@ -104,7 +138,7 @@ TEST(TrackedSequence, TheDecoyNeverCapturesTheTrack) {
     worst = std::max(worst, std::hypot(c[0] - (*t.truth[i].center_px)[0], c[1] - (*t.truth[i].center_px)[1]));
   }
   if (std::getenv("LDY_PRINT_FIGURES")) std::printf("[figures] decoy: worst centre error %.2f px\n", worst);
-  EXPECT_LT(worst, 10.0);               // measured 2.55 px
+  EXPECT_LT(worst, 10.0);               // measured 2.54 px
   EXPECT_GE(t.summary.recall(), 0.9);   // measured 1.000
 }
 
