@@ -56,7 +56,8 @@ inline float gradient_noise(float x, float y, uint32_t seed) {
   float tx, ty;
   const int32_t ix = floor_split(x, tx), iy = floor_split(y, ty);
   const uint32_t hx0 = uint32_t(ix) * 0x8da6b343U, hx1 = hx0 + 0x8da6b343U;
-  const uint32_t hy0 = uint32_t(iy) * 0xd8163841U ^ seed, hy1 = (uint32_t(iy) + 1U) * 0xd8163841U ^ seed;
+  const uint32_t row = uint32_t(iy) * 0xd8163841U;
+  const uint32_t hy0 = row ^ seed, hy1 = (row + 0xd8163841U) ^ seed;  // (iy + 1) * constant, by an add
   auto corner = [](uint32_t h, float dx, float dy) {
     h ^= h >> 16;
     h *= 0x7feb352dU;
@@ -81,10 +82,11 @@ inline float band_limit(float wavelength, float footprint) {
 // every lane; octaves are rotated against each other to hide the lattice.
 void fbm(const float* x, const float* y, const float* footprint, int n, float wavelength_max,
          float wavelength_min, uint32_t seed, float gain, float* out) {
-  float min_footprint = 1e30f;
+  float min_footprint = 1e30f, inv_footprint[kLanes];
   for (int i = 0; i < n; ++i) {
     out[i] = 0.0f;
     min_footprint = std::min(min_footprint, footprint[i]);
+    inv_footprint[i] = 1.0f / std::max(footprint[i], 1e-6f);  // one division per lane, not per octave
   }
   // Normalised by the root of the summed squared amplitudes, so the result's
   // spread is that of one octave however many octaves are summed.
@@ -95,7 +97,8 @@ void fbm(const float* x, const float* y, const float* footprint, int n, float wa
     const float inv = 1.0f / w;
     for (int i = 0; i < n; ++i) {
       const float rx = (c * x[i] - s * y[i]) * inv, ry = (s * x[i] + c * y[i]) * inv;
-      out[i] += amplitude * band_limit(w, footprint[i]) * gradient_noise(rx, ry, seed);
+      const float weight = std::clamp((w * inv_footprint[i] - 1.5f) * (1.0f / 1.5f), 0.0f, 1.0f);  // band_limit
+      out[i] += amplitude * weight * gradient_noise(rx, ry, seed);
     }
     seed = mix32(seed + 0x68E31DA4U);
     amplitude *= gain;
