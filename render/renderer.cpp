@@ -477,7 +477,7 @@ void FrameRenderer::render_tile(int frame, const PinholeCamera& cam, const Frame
   const float mcos = float(marker_from_world_d(0, 0)), msin = float(marker_from_world_d(0, 1));
   const float mx = float(marker_centre.x()), my = float(marker_centre.y());
   const unsigned marker_geom = scene_.marker_geometry(), boxes_geom = scene_.boxes_geometry();
-  const unsigned decals_geom = scene_.decals_geometry();
+  const unsigned decals_geom = scene_.decals_geometry(), ground_geom = scene_.ground_geometry();
   const float inf = std::numeric_limits<float>::infinity();
   const bool distorted = d.camera.distortion.enabled();
   // The exposure's timing relative to the first knot, in float for the lanes.
@@ -555,7 +555,7 @@ void FrameRenderer::render_tile(int frame, const PinholeCamera& cam, const Frame
       float sum[3][kPacket] = {};
       // Ground reflectance is filtered over the whole pixel footprint, so it is
       // looked up once per pixel, at its first sample that lands on the ground.
-      float ground[3][kPacket];
+      float ground[3][kPacket] = {};
       bool have_ground[kPacket] = {};
       uint32_t pixel[kPacket];
       for (int k = 0; k < kPacket; ++k) {
@@ -738,7 +738,15 @@ void FrameRenderer::render_tile(int frame, const PinholeCamera& cam, const Frame
         // decal's square outside its painted shape shows the ground.
         lookup.count = 0;
         double decal_value = -1.0;
-        for (int k = 0; k < kPacket; ++k) {
+        // The common case first: every lane on ground already looked up (a
+        // pixel's later samples): a plain copy the compiler vectorises.
+        int known_ground = 1;
+        for (int k = 0; k < kPacket; ++k)
+          known_ground &= (valid[k] == 0) | ((primary.hit.geomID[k] == ground_geom) & int(have_ground[k]));
+        if (known_ground)
+          for (int c = 0; c < 3; ++c)
+            for (int k = 0; k < kPacket; ++k) albedo[c][k] = ground[c][k];
+        for (int k = 0; k < kPacket && !known_ground; ++k) {
           if (!valid[k]) continue;
           const unsigned geom = primary.hit.geomID[k];
           if (missed[k]) {
