@@ -10,6 +10,8 @@
 #include <fstream>
 #include <limits>
 
+#include <xmmintrin.h>
+
 #include <benchmark/benchmark.h>
 #include <tbb/global_control.h>
 #include <tbb/parallel_for.h>
@@ -125,6 +127,8 @@ BENCHMARK(BM_RenderCommandAllEffects)->Unit(benchmark::kMillisecond)->UseRealTim
 // default frame's primary rays at 4 per pixel in coherent 4x4 packets, over
 // rows with TBB on 2 threads, no shading. Ray set-up is in float, as in the
 // renderer, and counted in the time. One iteration is one full frame.
+// Flush-to-zero and denormals-are-zero are on, as in the renderer's tiles
+// (Embree's advice).
 void BM_PacketRays(benchmark::State& state) {
   tbb::global_control threads(tbb::global_control::max_allowed_parallelism, size_t(state.range(0)));
   const render::SceneDescription scene = default_scene();
@@ -139,6 +143,8 @@ void BM_PacketRays(benchmark::State& state) {
   int64_t rays = 0;
   for (auto _ : state) {
     tbb::parallel_for(0, rows, [&](int row) {
+      const unsigned saved_csr = _mm_getcsr();
+      _mm_setcsr(saved_csr | 0x8040u);  // FTZ | DAZ
       RTCIntersectContext context;
       rtcInitIntersectContext(&context);
       context.flags = RTC_INTERSECT_CONTEXT_FLAG_COHERENT;
@@ -167,6 +173,7 @@ void BM_PacketRays(benchmark::State& state) {
             rtcIntersect16(valid, ray_scene.handle(), &context, &packet);
             benchmark::DoNotOptimize(packet.hit.geomID[0]);
           }
+      _mm_setcsr(saved_csr);
     });
     rays += int64_t(rows) * (scene.camera.width / 4) * 4 * 16;
   }

@@ -145,9 +145,9 @@ inline float unit16(uint32_t word, int half) {
   return (float((word >> (16 * half)) & 0xFFFFu) + 0.5f) * (1.0f / 65536.0f);
 }
 
-// Flush-to-zero and denormals-are-zero for the calling thread while in scope:
-// Embree's traversal and the shading run several times slower on denormals.
-// Only values below 1e-38 change, the same way on every thread.
+// Flush-to-zero and denormals-are-zero for the calling thread while in scope,
+// as Embree advises (denormal arithmetic is slow wherever it occurs). Only
+// values below 1e-38 change, the same way on every thread.
 class DenormalsAreZero {
  public:
   DenormalsAreZero() : saved_(_mm_getcsr()) { _mm_setcsr(saved_ | 0x8040u); }
