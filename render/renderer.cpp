@@ -56,19 +56,19 @@ inline void interpolate_pose(const MotionTable& motion, const int* j, const floa
 #endif
 }
 
-// Whether any valid lane's ray (from t = 0 on) meets the box: the slab test,
-// branch-free. A ray parallel to a slab gives an infinite or NaN bound there,
-// which the min/max keep conservative (NaN compares false: the lane counts).
-inline bool rays_may_hit_box(const int* valid, const float* ox, const float* oy, const float* oz, const float* dx,
-                             const float* dy, const float* dz, const float* lo, const float* hi) {
+// Whether any valid lane's ray (from t = 0 on) meets the box: the slab test on
+// the rays' reciprocal directions, branch-free. A ray parallel to a slab gives
+// an infinite or NaN bound there, which the min/max keep conservative (NaN
+// compares false: the lane counts).
+inline bool rays_may_hit_box(const int* valid, const float* ox, const float* oy, const float* oz,
+                             const float (&inv_dir)[3][kPacket], const float* lo, const float* hi) {
   int any = 0;
 #pragma GCC ivdep
   for (int k = 0; k < kPacket; ++k) {
-    const float o[3] = {ox[k], oy[k], oz[k]}, d[3] = {dx[k], dy[k], dz[k]};
+    const float o[3] = {ox[k], oy[k], oz[k]};
     float near = 0.0f, far = std::numeric_limits<float>::infinity();
     for (int c = 0; c < 3; ++c) {
-      const float inv = 1.0f / d[c];
-      const float a = (lo[c] - o[c]) * inv, b = (hi[c] - o[c]) * inv;
+      const float a = (lo[c] - o[c]) * inv_dir[c][k], b = (hi[c] - o[c]) * inv_dir[c][k];
       near = std::max(near, std::min(a, b));
       far = std::min(far, std::max(a, b));
     }
@@ -512,6 +512,7 @@ void FrameRenderer::render_tile(int frame, const PinholeCamera& cam, const Frame
   float disc_u[kPacket], disc_v[kPacket], sample_u[kPacket], sample_v[kPacket];
   float albedo[3][kPacket] = {}, cos_sun[kPacket], sky_rgb[3][kPacket] = {};
   float ray_dir[3][kPacket], ray_org[3][kPacket], hit_point[3][kPacket], dpdu[3][kPacket], dpdv[3][kPacket];
+  float shadow_inv_dir[3][kPacket];
   int missed[kPacket];  // int, not bool: 32-bit masks keep the lane loops in one vector width
   GroundLookup lookup;
   int lookup_lane[kPacket];
@@ -730,6 +731,10 @@ void FrameRenderer::render_tile(int frame, const PinholeCamera& cam, const Frame
           shadow.dir_x[k] = cos_a * sun[0] + cp * sun_t[0] + sp * sun_b[0];
           shadow.dir_y[k] = cos_a * sun[1] + cp * sun_t[1] + sp * sun_b[1];
           shadow.dir_z[k] = cos_a * sun[2] + cp * sun_t[2] + sp * sun_b[2];
+          // For the slab tests against the casters' box and the drone.
+          shadow_inv_dir[0][k] = 1.0f / shadow.dir_x[k];
+          shadow_inv_dir[1][k] = 1.0f / shadow.dir_y[k];
+          shadow_inv_dir[2][k] = 1.0f / shadow.dir_z[k];
           shadow.tfar[k] = inf;
           shadow_valid[k] = (shadows & (cos_sun[k] > 0.0f)) ? -1 : 0;
         }
@@ -795,8 +800,8 @@ void FrameRenderer::render_tile(int frame, const PinholeCamera& cam, const Frame
           }
         }
         if (shadows && shadow_scene &&
-            rays_may_hit_box(shadow_valid, shadow.org_x, shadow.org_y, shadow.org_z, shadow.dir_x, shadow.dir_y,
-                             shadow.dir_z, casters_min, casters_max))
+            rays_may_hit_box(shadow_valid, shadow.org_x, shadow.org_y, shadow.org_z, shadow_inv_dir, casters_min,
+                             casters_max))
           rtcOccluded16(shadow_valid, shadow_scene, &shadow_context, &shadow);
         if (drone_shadow) {
           // The drone's body, a box just above the camera, by the slab test,
@@ -804,10 +809,9 @@ void FrameRenderer::render_tile(int frame, const PinholeCamera& cam, const Frame
 #pragma GCC ivdep
           for (int k = 0; k < kPacket; ++k) {
             const float o[3] = {shadow.org_x[k], shadow.org_y[k], shadow.org_z[k]};
-            const float l[3] = {shadow.dir_x[k], shadow.dir_y[k], shadow.dir_z[k]};
             float near = 0.0f, far = inf;
             for (int c = 0; c < 3; ++c) {
-              const float inv = 1.0f / l[c];
+              const float inv = shadow_inv_dir[c][k];
               const float a = (drone_min[c] - o[c]) * inv, b = (drone_max[c] - o[c]) * inv;
               near = std::max(near, std::min(a, b));
               far = std::min(far, std::max(a, b));
