@@ -9,10 +9,8 @@ constexpr double kDegToRad = M_PI / 180.0;
 }
 
 Eigen::Vector2d LensDistortion::distort(const Eigen::Vector2d& p) const {
-  const double x = p.x(), y = p.y(), r2 = x * x + y * y;
-  const double radial = 1.0 + k1 * r2 + k2 * r2 * r2;
-  return Eigen::Vector2d(x * radial + 2.0 * p1 * x * y + p2 * (r2 + 2.0 * x * x),
-                         y * radial + p1 * (r2 + 2.0 * y * y) + 2.0 * p2 * x * y);
+  const BrownConradyAt<double> at = brown_conrady(k1, k2, p1, p2, p.x(), p.y());
+  return Eigen::Vector2d(at.x, at.y);
 }
 
 Eigen::Vector2d LensDistortion::undistort(const Eigen::Vector2d& d) const {
@@ -28,12 +26,9 @@ Eigen::Vector2d LensDistortion::undistort(const Eigen::Vector2d& d) const {
 }
 
 Eigen::Matrix2d LensDistortion::jacobian(const Eigen::Vector2d& u) const {
-  const double x = u.x(), y = u.y(), r2 = x * x + y * y;
-  const double radial = 1.0 + k1 * r2 + k2 * r2 * r2;
-  const double slope = 2.0 * (k1 + 2.0 * k2 * r2);  // d radial / d(x or y), over x or y
+  const BrownConradyAt<double> at = brown_conrady(k1, k2, p1, p2, u.x(), u.y());
   Eigen::Matrix2d j;
-  j << radial + slope * x * x + 2.0 * p1 * y + 6.0 * p2 * x, slope * x * y + 2.0 * p1 * x + 2.0 * p2 * y,
-      slope * x * y + 2.0 * p1 * x + 2.0 * p2 * y, radial + slope * y * y + 6.0 * p1 * y + 2.0 * p2 * x;
+  j << at.a, at.b, at.b, at.d;
   return j;
 }
 

@@ -15,6 +15,27 @@ enum class FovAxis { kDiagonal, kHorizontal, kVertical };
 //   r^2 = x^2 + y^2,  radial = 1 + k1 r^2 + k2 r^4,
 //   x_d = x radial + 2 p1 x y + p2 (r^2 + 2 x^2),
 //   y_d = y radial + p1 (r^2 + 2 y^2) + 2 p2 x y   (OpenCV's convention).
+// The model and its Jacobian d distorted / d undistorted, [a b; b d] (it is
+// symmetric), at an undistorted (x, y), in any floating type: double for
+// LensDistortion, float in the renderer's SIMD lanes.
+template <class T>
+struct BrownConradyAt {
+  T x, y;     // the distorted point
+  T a, b, d;  // the Jacobian
+};
+
+template <class T>
+inline BrownConradyAt<T> brown_conrady(T k1, T k2, T p1, T p2, T x, T y) {
+  const T r2 = x * x + y * y;
+  const T radial = T(1) + k1 * r2 + k2 * r2 * r2;
+  const T slope = T(2) * (k1 + T(2) * k2 * r2);  // d radial / d(x or y), over x or y
+  return {x * radial + T(2) * p1 * x * y + p2 * (r2 + T(2) * x * x),
+          y * radial + p1 * (r2 + T(2) * y * y) + T(2) * p2 * x * y,
+          radial + slope * x * x + T(2) * p1 * y + T(6) * p2 * x,
+          slope * x * y + T(2) * p1 * x + T(2) * p2 * y,
+          radial + slope * y * y + T(6) * p1 * y + T(2) * p2 * x};
+}
+
 struct LensDistortion {
   double k1 = 0.0, k2 = 0.0, p1 = 0.0, p2 = 0.0;
   bool enabled() const { return k1 != 0.0 || k2 != 0.0 || p1 != 0.0 || p2 != 0.0; }

@@ -58,6 +58,14 @@ RayScene::RayScene(const SceneDescription& description)
   if (!description.decals.empty()) add_decals();
   rtcCommitScene(scene_);
   rtcCommitScene(shadow_scene_);
+  if (shadow_casters_ > 0) {
+    RTCBounds bounds;
+    rtcGetSceneBounds(shadow_scene_, &bounds);
+    const Eigen::Vector3f lo(bounds.lower_x, bounds.lower_y, bounds.lower_z);
+    const Eigen::Vector3f hi(bounds.upper_x, bounds.upper_y, bounds.upper_z);
+    const Eigen::Vector3f margin = (1e-3f * (hi - lo)).cwiseMax(1e-3f);
+    shadow_casters_box_ = Eigen::AlignedBox3f(lo - margin, hi + margin);
+  }
   if (!embree_error_.empty()) {
     rtcReleaseScene(shadow_scene_);
     rtcReleaseScene(scene_);

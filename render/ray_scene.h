@@ -5,6 +5,7 @@
 #include <memory>
 #include <string>
 
+#include <Eigen/Geometry>
 #include <embree3/rtcore.h>
 
 #include "render/ground_texture.h"
@@ -30,6 +31,9 @@ class RayScene {
   // which no ray leaving a surface toward a sun above the horizon can meet.
   // Shadow rays go here (the same result, fewer tests); null when empty.
   RTCScene shadow_handle() const { return shadow_casters_ > 0 ? shadow_scene_ : nullptr; }
+  // The shadow casters' bounding box, enlarged by 1 mm or 0.1 % of its size:
+  // a shadow ray that misses it cannot be blocked. Empty without casters.
+  const Eigen::AlignedBox3f& shadow_casters_box() const { return shadow_casters_box_; }
   unsigned ground_geometry() const { return ground_id_; }
   unsigned ground_skirt_geometry() const { return skirt_id_; }
   unsigned marker_geometry() const { return marker_id_; }
@@ -64,6 +68,7 @@ class RayScene {
   RTCScene scene_ = nullptr;
   RTCScene shadow_scene_ = nullptr;
   int shadow_casters_ = 0;
+  Eigen::AlignedBox3f shadow_casters_box_;
   unsigned ground_id_ = RTC_INVALID_GEOMETRY_ID;
   unsigned skirt_id_ = RTC_INVALID_GEOMETRY_ID;
   unsigned marker_id_ = RTC_INVALID_GEOMETRY_ID;

@@ -100,15 +100,12 @@ inline void undistort_lanes(const LensDistortion& lens, float cx, float cy, floa
     const bool update = step < 6;  // the last pass only measures
 #pragma GCC ivdep
     for (int k = 0; k < kPacket; ++k) {
-      const float x = out.x[k], y = out.y[k], r2 = x * x + y * y;
-      const float radial = 1.0f + k1 * r2 + k2 * r2 * r2;
-      const float slope = 2.0f * (k1 + 2.0f * k2 * r2);
-      const float fx = x * radial + 2.0f * p1 * x * y + p2 * (r2 + 2.0f * x * x) - target_x[k];
-      const float fy = y * radial + p1 * (r2 + 2.0f * y * y) + 2.0f * p2 * x * y - target_y[k];
-      // The Jacobian [a b; b d] (LensDistortion::jacobian) and its inverse.
-      a[k] = radial + slope * x * x + 2.0f * p1 * y + 6.0f * p2 * x;
-      b[k] = slope * x * y + 2.0f * p1 * x + 2.0f * p2 * y;
-      d[k] = radial + slope * y * y + 6.0f * p1 * y + 2.0f * p2 * x;
+      const float x = out.x[k], y = out.y[k];
+      const BrownConradyAt<float> at = brown_conrady(k1, k2, p1, p2, x, y);
+      const float fx = at.x - target_x[k], fy = at.y - target_y[k];
+      a[k] = at.a;
+      b[k] = at.b;
+      d[k] = at.d;
       residual[k] = std::max(std::abs(fx), std::abs(fy));
       const float inv_det = 1.0f / (a[k] * d[k] - b[k] * b[k]);
       out.x[k] = update ? x - (d[k] * fx - b[k] * fy) * inv_det : x;
@@ -519,20 +516,10 @@ void FrameRenderer::render_tile(int frame, const PinholeCamera& cam, const Frame
 
   const DenormalsAreZero denormals_are_zero;
   const RTCScene shadow_scene = scene_.shadow_handle();
-  // The shadow casters' box, a little enlarged: a packet whose shadow rays all
-  // miss it cannot be occluded, and skips the call into Embree.
-  float casters_min[3] = {0, 0, 0}, casters_max[3] = {0, 0, 0};
-  if (shadow_scene) {
-    RTCBounds bounds;
-    rtcGetSceneBounds(shadow_scene, &bounds);
-    const float lo[3] = {bounds.lower_x, bounds.lower_y, bounds.lower_z};
-    const float hi[3] = {bounds.upper_x, bounds.upper_y, bounds.upper_z};
-    for (int c = 0; c < 3; ++c) {
-      const float margin = 1e-3f * std::max(1.0f, hi[c] - lo[c]);
-      casters_min[c] = lo[c] - margin;
-      casters_max[c] = hi[c] + margin;
-    }
-  }
+  // A packet whose shadow rays all miss the casters' box skips Embree.
+  const Eigen::AlignedBox3f& casters = scene_.shadow_casters_box();
+  const float casters_min[3] = {casters.min().x(), casters.min().y(), casters.min().z()};
+  const float casters_max[3] = {casters.max().x(), casters.max().y(), casters.max().z()};
   // Philox counters and words for one packet's samples (see below).
   const int sample_calls = (spp + 1) / 2, time_calls = (spp + 7) / 8;
   std::vector<uint32_t> draw_pixel(size_t(sample_calls) * kPacket), draw_index(size_t(sample_calls) * kPacket);
