@@ -285,11 +285,12 @@ void FrameRenderer::render(int frame, LinearImage& image) const {
     motion.shutter = exposure_now.shutter_s;
     motion.readout = readout;
     motion.mid = mid;
+    float knots[MotionTable::kKnots][12];  // origin, then camera x, y, z axes
     for (int i = 0; i < MotionTable::kKnots; ++i) {
       const PinholeCamera c = camera_at(motion.t0 + motion.span * i / (MotionTable::kKnots - 1));
       const Eigen::Vector3d& o = c.pose().position_world;
       const Eigen::Matrix3d& rot = c.pose().world_from_cam;
-      auto& k = motion.knots[i];
+      float* k = knots[i];
       for (int r = 0; r < 3; ++r) {
         k[r] = float(o[r]);
         for (int col = 0; col < 3; ++col) k[3 + 3 * col + r] = float(rot(r, col));
@@ -297,8 +298,8 @@ void FrameRenderer::render(int frame, LinearImage& image) const {
     }
     for (int j = 0; j < MotionTable::kSegments; ++j)
       for (int c = 0; c < 12; ++c) {
-        motion.base[c][j] = motion.knots[j][c];
-        motion.delta[c][j] = motion.knots[j + 1][c] - motion.knots[j][c];
+        motion.base[c][j] = knots[j][c];
+        motion.delta[c][j] = knots[j + 1][c] - knots[j][c];
       }
     motion.active = true;
   }

@@ -34,14 +34,14 @@ struct FrameExposure {
 };
 
 // Camera poses across one exposure, interpolated per sample (motion blur,
-// rolling shutter). Each knot: origin (3), then camera x, y, z axes (3 each).
+// rolling shutter): kKnots poses, each the origin (3), then the camera x, y, z
+// axes (3 each), kept by component as kSegments linear segments.
 struct MotionTable {
   static constexpr int kKnots = 17;
   static constexpr int kSegments = kKnots - 1;  // 16: one SIMD register of floats
   bool active = false;
   double t0 = 0.0, span = 0.0, mid = 0.0, shutter = 0.0, readout = 0.0;
-  float knots[kKnots][12] = {};
-  // The same by component: segment j runs from base[c][j] by delta[c][j].
+  // Component c of segment j runs from base[c][j] by delta[c][j].
   alignas(64) float base[12][kSegments] = {};
   alignas(64) float delta[12][kSegments] = {};
 };
