@@ -523,7 +523,9 @@ void FrameRenderer::render_tile(int frame, const PinholeCamera& cam, const Frame
   const float casters_max[3] = {casters.max().x(), casters.max().y(), casters.max().z()};
   // Philox counters and words for one packet's samples (see below).
   const int sample_calls = (spp + 1) / 2, time_calls = (spp + 7) / 8;
+  // Lane (call, k): the counter's pixel, set per packet, and its draw index.
   std::vector<uint32_t> draw_pixel(size_t(sample_calls) * kPacket), draw_index(size_t(sample_calls) * kPacket);
+  for (size_t i = 0; i < draw_index.size(); ++i) draw_index[i] = uint32_t(i / kPacket);
   std::vector<uint32_t> word_storage(size_t(sample_calls + time_calls) * kPacket * 4);
   uint32_t* sample_words[4];
   uint32_t* time_words[4];
@@ -568,10 +570,7 @@ void FrameRenderer::render_tile(int frame, const PinholeCamera& cam, const Frame
       // numbers (16 bits each: 1/65536 of a stratum); one more gives eight
       // samples' times in the exposure. All of the packet's draws at once.
       for (int call = 0; call < sample_calls; ++call)
-        for (int k = 0; k < kPacket; ++k) {
-          draw_pixel[call * kPacket + k] = pixel[k];
-          draw_index[call * kPacket + k] = uint32_t(call);
-        }
+        for (int k = 0; k < kPacket; ++k) draw_pixel[call * kPacket + k] = pixel[k];
       philox_words_lanes(d.seed, RandomStream::kPixelSample, uint32_t(frame), draw_pixel.data(), draw_index.data(),
                          sample_calls * kPacket, sample_words[0], sample_words[1], sample_words[2], sample_words[3]);
       if (motion.active)
