@@ -56,22 +56,31 @@ inline void interpolate_pose(const MotionTable& motion, const int* j, const floa
 #endif
 }
 
-// Whether any valid lane's ray (from t = 0 on) meets the box: the slab test on
-// the rays' reciprocal directions, branch-free. A ray parallel to a slab gives
-// an infinite or NaN bound there, which the min/max keep conservative (NaN
-// compares false: the lane counts).
+// The slab test of one ray (from t = 0 on, origin o, reciprocal direction
+// inv) against a box: the ray meets it where near <= far. A ray parallel to a
+// slab gives an infinite or NaN bound there, which the min/max pass over (NaN
+// compares false).
+inline void slab_interval(const float (&o)[3], const float (&inv)[3], const float* lo, const float* hi, float& near,
+                          float& far) {
+  near = 0.0f;
+  far = std::numeric_limits<float>::infinity();
+  for (int c = 0; c < 3; ++c) {
+    const float a = (lo[c] - o[c]) * inv[c], b = (hi[c] - o[c]) * inv[c];
+    near = std::max(near, std::min(a, b));
+    far = std::min(far, std::max(a, b));
+  }
+}
+
+// Whether any valid lane's ray may meet the box, branch-free; conservative: a
+// NaN interval counts as a hit.
 inline bool rays_may_hit_box(const int* valid, const float* ox, const float* oy, const float* oz,
                              const float (&inv_dir)[3][kPacket], const float* lo, const float* hi) {
   int any = 0;
 #pragma GCC ivdep
   for (int k = 0; k < kPacket; ++k) {
-    const float o[3] = {ox[k], oy[k], oz[k]};
-    float near = 0.0f, far = std::numeric_limits<float>::infinity();
-    for (int c = 0; c < 3; ++c) {
-      const float a = (lo[c] - o[c]) * inv_dir[c][k], b = (hi[c] - o[c]) * inv_dir[c][k];
-      near = std::max(near, std::min(a, b));
-      far = std::min(far, std::max(a, b));
-    }
+    const float o[3] = {ox[k], oy[k], oz[k]}, inv[3] = {inv_dir[0][k], inv_dir[1][k], inv_dir[2][k]};
+    float near, far;
+    slab_interval(o, inv, lo, hi, near, far);
     any |= (valid[k] != 0) & !(near > far);
   }
   return any != 0;
@@ -796,13 +805,9 @@ void FrameRenderer::render_tile(int frame, const PinholeCamera& cam, const Frame
 #pragma GCC ivdep
           for (int k = 0; k < kPacket; ++k) {
             const float o[3] = {shadow.org_x[k], shadow.org_y[k], shadow.org_z[k]};
-            float near = 0.0f, far = inf;
-            for (int c = 0; c < 3; ++c) {
-              const float inv = shadow_inv_dir[c][k];
-              const float a = (drone_min[c] - o[c]) * inv, b = (drone_max[c] - o[c]) * inv;
-              near = std::max(near, std::min(a, b));
-              far = std::min(far, std::max(a, b));
-            }
+            const float inv[3] = {shadow_inv_dir[0][k], shadow_inv_dir[1][k], shadow_inv_dir[2][k]};
+            float near, far;
+            slab_interval(o, inv, drone_min, drone_max, near, far);
             shadow.tfar[k] = (shadow_valid[k] != 0) & (near <= far) ? -inf : shadow.tfar[k];
           }
         }
