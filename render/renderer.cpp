@@ -552,6 +552,13 @@ void FrameRenderer::render_tile(int frame, const PinholeCamera& cam, const Frame
   }
   for (int py = y0; py < y1; py += 4)
     for (int px = x0; px < x1; px += 4) {
+      // The packet's pixels are written at its end: fetch their cache lines
+      // now, so that the stores do not wait on memory (the image is larger
+      // than the caches).
+      for (int row = py; row < std::min(py + 4, y1); ++row) {
+        __builtin_prefetch(&image.at(px, row, 0), 1);
+        __builtin_prefetch(&image.at(std::min(px + 3, x1 - 1), row, 2), 1);
+      }
       float sum[3][kPacket] = {};
       // Ground reflectance is filtered over the whole pixel footprint, so it is
       // looked up once per pixel, at its first sample that lands on the ground.
@@ -673,6 +680,13 @@ void FrameRenderer::render_tile(int frame, const PinholeCamera& cam, const Frame
         }
         rtcIntersect16(valid, scene_.handle(), &primary_context, &primary);
 
+        // The common case: every lane on ground already looked up (a pixel's
+        // later samples). Such a packet needs no footprints and no material
+        // lookups.
+        int known_ground = 1;
+        for (int k = 0; k < kPacket; ++k)
+          known_ground &= (valid[k] == 0) | ((primary.hit.geomID[k] == ground_geom) & int(have_ground[k]));
+
         // Loop B: hit geometry, footprints and shadow rays, branch-free over
         // all lanes; lanes that missed compute garbage that is masked off.
         // Split into short loops, each simple enough for the compiler's SIMD.
@@ -683,9 +697,10 @@ void FrameRenderer::render_tile(int frame, const PinholeCamera& cam, const Frame
           const bool hit = (valid[k] != 0) & (primary.hit.geomID[k] != RTC_INVALID_GEOMETRY_ID);
           missed[k] = hit ? 0 : 1;
           t[k] = hit ? primary.ray.tfar[k] : 1.0f;
+          for (int c = 0; c < 3; ++c) hit_point[c][k] = ray_org[c][k] + t[k] * ray_dir[c][k];
           const float nx = primary.hit.Ng_x[k], ny = primary.hit.Ng_y[k];
           const float nz = hit ? primary.hit.Ng_z[k] : 1.0f;
-          const float dx = primary.ray.dir_x[k], dy = primary.ray.dir_y[k], dz = primary.ray.dir_z[k];
+          const float dx = ray_dir[0][k], dy = ray_dir[1][k], dz = ray_dir[2][k];
           const float inv_len = 1.0f / std::sqrt(nx * nx + ny * ny + nz * nz);
           const float flip = (nx * dx + ny * dy + nz * dz) > 0.0f ? -inv_len : inv_len;
           n[0][k] = nx * flip;
@@ -693,25 +708,8 @@ void FrameRenderer::render_tile(int frame, const PinholeCamera& cam, const Frame
           n[2][k] = nz * flip;
           const float n_dot_d = n[0][k] * dx + n[1][k] * dy + n[2][k] * dz;
           inv_n_dot_d[k] = 1.0f / (n_dot_d != 0.0f ? n_dot_d : -1.0f);
-        }
-#pragma GCC ivdep
-        for (int k = 0; k < kPacket; ++k) {
-          const float dx = ray_dir[0][k], dy = ray_dir[1][k], dz = ray_dir[2][k];
-          const float ku = (n[0][k] * ddu[0] + n[1][k] * ddu[1] + n[2][k] * ddu[2]) * inv_n_dot_d[k];
-          const float kv = (n[0][k] * ddv[0] + n[1][k] * ddv[1] + n[2][k] * ddv[2]) * inv_n_dot_d[k];
-          const float ts = t[k] * sample_spacing;
-          hit_point[0][k] = ray_org[0][k] + t[k] * dx;
-          hit_point[1][k] = ray_org[1][k] + t[k] * dy;
-          hit_point[2][k] = ray_org[2][k] + t[k] * dz;
-          // Ray differentials on the hit's tangent plane, per sample spacing.
-          dpdu[0][k] = ts * (ddu[0] - ku * dx);
-          dpdu[1][k] = ts * (ddu[1] - ku * dy);
-          dpdu[2][k] = ts * (ddu[2] - ku * dz);
-          dpdv[0][k] = ts * (ddv[0] - kv * dx);
-          dpdv[1][k] = ts * (ddv[1] - kv * dy);
-          dpdv[2][k] = ts * (ddv[2] - kv * dz);
           const float cs = n[0][k] * sun[0] + n[1][k] * sun[1] + n[2][k] * sun[2];
-          cos_sun[k] = missed[k] ? 0.0f : std::max(cs, 0.0f);
+          cos_sun[k] = hit ? std::max(cs, 0.0f) : 0.0f;
         }
 #pragma GCC ivdep
         for (int k = 0; k < kPacket; ++k) {
@@ -735,19 +733,54 @@ void FrameRenderer::render_tile(int frame, const PinholeCamera& cam, const Frame
           shadow_valid[k] = (shadows & (cos_sun[k] > 0.0f)) ? -1 : 0;
         }
 
+        // Ray differentials, for the texture and the marker: not needed on
+        // known ground. After the shadow loop, not before it: GCC 12 copies a
+        // loop that follows a branch onto both paths, and vectorised only
+        // one copy of it.
+        if (!known_ground) {
+#pragma GCC ivdep
+          for (int k = 0; k < kPacket; ++k) {
+            const float dx = ray_dir[0][k], dy = ray_dir[1][k], dz = ray_dir[2][k];
+            const float ku = (n[0][k] * ddu[0] + n[1][k] * ddu[1] + n[2][k] * ddu[2]) * inv_n_dot_d[k];
+            const float kv = (n[0][k] * ddv[0] + n[1][k] * ddv[1] + n[2][k] * ddv[2]) * inv_n_dot_d[k];
+            const float ts = t[k] * sample_spacing;
+            // Ray differentials on the hit's tangent plane, per sample spacing.
+            dpdu[0][k] = ts * (ddu[0] - ku * dx);
+            dpdu[1][k] = ts * (ddu[1] - ku * dy);
+            dpdu[2][k] = ts * (ddu[2] - ku * dz);
+            dpdv[0][k] = ts * (ddv[0] - kv * dx);
+            dpdv[1][k] = ts * (ddv[1] - kv * dy);
+            dpdv[2][k] = ts * (ddv[2] - kv * dz);
+          }
+        }
+
         // Loop C: reflectance by material (the sky for rays that missed). A
         // decal's square outside its painted shape shows the ground.
         lookup.count = 0;
         double decal_value = -1.0;
-        // The common case first: every lane on ground already looked up (a
-        // pixel's later samples): a plain copy the compiler vectorises.
-        int known_ground = 1;
+        // The next most common case: a pixel's first samples, all on ground
+        // not looked up yet: the whole packet goes to the texture in order.
+        int new_ground = !known_ground;
         for (int k = 0; k < kPacket; ++k)
-          known_ground &= (valid[k] == 0) | ((primary.hit.geomID[k] == ground_geom) & int(have_ground[k]));
-        if (known_ground)
+          new_ground &= (valid[k] != 0) & (primary.hit.geomID[k] == ground_geom) & int(!have_ground[k]);
+        if (known_ground) {
           for (int c = 0; c < 3; ++c)
             for (int k = 0; k < kPacket; ++k) albedo[c][k] = ground[c][k];
-        for (int k = 0; k < kPacket && !known_ground; ++k) {
+        } else if (new_ground) {
+          const float scale = 1.0f / sample_spacing;  // back to the pixel footprint
+          for (int k = 0; k < kPacket; ++k) {
+            lookup.x[k] = hit_point[0][k];
+            lookup.y[k] = hit_point[1][k];
+            lookup.dxx[k] = dpdu[0][k] * scale;
+            lookup.dxy[k] = dpdu[1][k] * scale;
+            lookup.dyx[k] = dpdv[0][k] * scale;
+            lookup.dyy[k] = dpdv[1][k] * scale;
+            lookup_lane[k] = k;
+            have_ground[k] = true;
+          }
+          lookup.count = kPacket;
+        }
+        for (int k = 0; k < kPacket && !known_ground && !new_ground; ++k) {
           if (!valid[k]) continue;
           const unsigned geom = primary.hit.geomID[k];
           if (missed[k]) {
