@@ -16,9 +16,11 @@ target_link_libraries(ldy_render
   PUBLIC ldy_annotations embree Eigen3::Eigen
   PRIVATE OpenImageIO::OpenImageIO TBB::tbb)
 # The per-sample lane loops are 16 wide (one Embree packet): let them use
-# 512-bit vectors where the CPU has them.
+# 512-bit vectors where the CPU has them. Nothing reads errno after maths, so
+# a square root needs no branch for it, and stays in the vectorised loops.
 include(CheckCXXCompilerFlag)
 check_cxx_compiler_flag(-mprefer-vector-width=512 LDY_HAS_PREFER_512)
 if(LDY_NATIVE AND LDY_HAS_PREFER_512)
-  set_source_files_properties(renderer.cpp ground_texture.cpp PROPERTIES COMPILE_OPTIONS -mprefer-vector-width=512)
+  set_source_files_properties(renderer.cpp ground_texture.cpp PROPERTIES COMPILE_OPTIONS
+                              "-mprefer-vector-width=512;-fno-math-errno")
 endif()

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
+#include <limits>
 #include <stdexcept>
 
 #include <OpenImageIO/imageio.h>
@@ -78,26 +79,32 @@ inline float band_limit(float wavelength, float footprint) {
   return std::clamp((ratio - 1.5f) * (1.0f / 1.5f), 0.0f, 1.0f);
 }
 
+// The lookups' footprints (metres, in texture units), shared by a family's
+// noise layers. Every loop runs over all kLanes lanes, a whole SIMD register
+// with no remainder; lanes past the lookup count have an infinite footprint,
+// which resolves nothing, and their results are dropped.
+struct Footprints {
+  float width[kLanes];
+  float inverse[kLanes];  // one division per lane, not per octave
+  float smallest;         // of all lanes: no octave below it is resolved anywhere
+};
+
 // Band-limited fractal noise from wavelength_max down to wavelength_min, for
 // every lane; octaves are rotated against each other to hide the lattice.
-void fbm(const float* x, const float* y, const float* footprint, int n, float wavelength_max,
-         float wavelength_min, uint32_t seed, float gain, float* out) {
-  float min_footprint = 1e30f, inv_footprint[kLanes];
-  for (int i = 0; i < n; ++i) {
-    out[i] = 0.0f;
-    min_footprint = std::min(min_footprint, footprint[i]);
-    inv_footprint[i] = 1.0f / std::max(footprint[i], 1e-6f);  // one division per lane, not per octave
-  }
+void fbm(const float* x, const float* y, const Footprints& footprint, float wavelength_max, float wavelength_min,
+         uint32_t seed, float gain, float* out) {
+  for (int i = 0; i < kLanes; ++i) out[i] = 0.0f;
   // Normalised by the root of the summed squared amplitudes, so the result's
   // spread is that of one octave however many octaves are summed.
   float amplitude = 1.0f, norm = 0.0f, c = 1.0f, s = 0.0f;
   for (float w = wavelength_max; w >= wavelength_min; w *= 0.5f) {
     norm += amplitude * amplitude;
-    if (band_limit(w, min_footprint) <= 0.0f) break;  // no lane resolves this octave
+    if (band_limit(w, footprint.smallest) <= 0.0f) break;  // no lane resolves this octave
     const float inv = 1.0f / w;
-    for (int i = 0; i < n; ++i) {
+    for (int i = 0; i < kLanes; ++i) {
       const float rx = (c * x[i] - s * y[i]) * inv, ry = (s * x[i] + c * y[i]) * inv;
-      const float weight = std::clamp((w * inv_footprint[i] - 1.5f) * (1.0f / 1.5f), 0.0f, 1.0f);  // band_limit
+      // band_limit, with the footprint's inverse
+      const float weight = std::clamp((w * footprint.inverse[i] - 1.5f) * (1.0f / 1.5f), 0.0f, 1.0f);
       out[i] += amplitude * weight * gradient_noise(rx, ry, seed);
     }
     seed = mix32(seed + 0x68E31DA4U);
@@ -107,7 +114,7 @@ void fbm(const float* x, const float* y, const float* footprint, int n, float wa
     c = nc;
   }
   const float inv_norm = norm > 0.0f ? 1.0f / std::sqrt(norm) : 0.0f;
-  for (int i = 0; i < n; ++i) out[i] *= inv_norm;
+  for (int i = 0; i < kLanes; ++i) out[i] *= inv_norm;
 }
 
 inline float lerp(float a, float b, float t) { return a + (b - a) * t; }
@@ -120,33 +127,42 @@ class ProceduralGround final : public GroundTexture {
 
   void albedo(const GroundLookup& in, float* r, float* g, float* b) const override {
     const int n = in.count;
-    float x[kLanes] = {}, y[kLanes] = {}, f[kLanes] = {};
-    for (int i = 0; i < n; ++i) {
+    float x[kLanes], y[kLanes], red[kLanes], green[kLanes], blue[kLanes];
+    Footprints f;
+    for (int i = 0; i < kLanes; ++i) {
+      const float width = in.width(i) * inv_scale_;
       x[i] = in.x[i] * inv_scale_;
       y[i] = in.y[i] * inv_scale_;
-      f[i] = in.width(i) * inv_scale_;
+      f.width[i] = i < n ? width : std::numeric_limits<float>::infinity();
+      f.inverse[i] = 1.0f / std::max(f.width[i], 1e-6f);
     }
+    f.smallest = Eigen::Map<const Eigen::Array<float, kLanes, 1>>(f.width).minCoeff();
     switch (family_) {
-      case GroundFamily::kGrass: return grass(x, y, f, n, r, g, b);
-      case GroundFamily::kAsphalt: return asphalt(x, y, f, n, r, g, b);
-      case GroundFamily::kConcrete: return concrete(x, y, f, n, r, g, b);
-      case GroundFamily::kSoil: return soil(x, y, f, n, r, g, b);
-      default: return gravel(x, y, f, n, r, g, b);
+      case GroundFamily::kGrass: grass(x, y, f, red, green, blue); break;
+      case GroundFamily::kAsphalt: asphalt(x, y, f, red, green, blue); break;
+      case GroundFamily::kConcrete: concrete(x, y, f, red, green, blue); break;
+      case GroundFamily::kSoil: soil(x, y, f, red, green, blue); break;
+      default: gravel(x, y, f, red, green, blue); break;
+    }
+    for (int i = 0; i < kLanes; ++i) {
+      r[i] = red[i];
+      g[i] = green[i];
+      b[i] = blue[i];
     }
   }
 
  private:
-  static void offset(const float* v, float d, int n, float* out) {
-    for (int i = 0; i < n; ++i) out[i] = v[i] + d;
+  static void offset(const float* v, float d, float* out) {
+    for (int i = 0; i < kLanes; ++i) out[i] = v[i] + d;
   }
 
-  void grass(const float* x, const float* y, const float* f, int n, float* r, float* g, float* b) const {
+  void grass(const float* x, const float* y, const Footprints& f, float* r, float* g, float* b) const {
     float patches[kLanes], detail[kLanes], xo[kLanes] = {}, yo[kLanes] = {};
-    fbm(x, y, f, n, 12.0f, 1.5f, seed_, 0.5f, patches);  // lush and dry areas
-    offset(x, 311.0f, n, xo);
-    offset(y, -97.0f, n, yo);
-    fbm(xo, yo, f, n, 0.25f, 0.008f, seed_ ^ 0xA5A5U, 0.85f, detail);  // tufts and blades
-    for (int i = 0; i < n; ++i) {
+    fbm(x, y, f, 12.0f, 1.5f, seed_, 0.5f, patches);  // lush and dry areas
+    offset(x, 311.0f, xo);
+    offset(y, -97.0f, yo);
+    fbm(xo, yo, f, 0.25f, 0.008f, seed_ ^ 0xA5A5U, 0.85f, detail);  // tufts and blades
+    for (int i = 0; i < kLanes; ++i) {
       const float t = std::clamp(0.45f + 0.9f * patches[i], 0.0f, 1.0f);
       const float k = std::max(0.2f, 1.0f + 1.1f * detail[i]);
       r[i] = lerp(0.055f, 0.150f, t) * k;
@@ -155,11 +171,11 @@ class ProceduralGround final : public GroundTexture {
     }
   }
 
-  void asphalt(const float* x, const float* y, const float* f, int n, float* r, float* g, float* b) const {
+  void asphalt(const float* x, const float* y, const Footprints& f, float* r, float* g, float* b) const {
     float stains[kLanes], grain[kLanes];
-    fbm(x, y, f, n, 10.0f, 0.5f, seed_, 0.5f, stains);
-    fbm(x, y, f, n, 0.04f, 0.004f, seed_ ^ 0x5EEDU, 0.8f, grain);  // aggregate
-    for (int i = 0; i < n; ++i) {
+    fbm(x, y, f, 10.0f, 0.5f, seed_, 0.5f, stains);
+    fbm(x, y, f, 0.04f, 0.004f, seed_ ^ 0x5EEDU, 0.8f, grain);  // aggregate
+    for (int i = 0; i < kLanes; ++i) {
       const float k = (1.0f + 0.25f * stains[i]) * (1.0f + 0.6f * grain[i]);
       r[i] = 0.075f * k;
       g[i] = 0.075f * k;
@@ -167,21 +183,21 @@ class ProceduralGround final : public GroundTexture {
     }
   }
 
-  void concrete(const float* x, const float* y, const float* f, int n, float* r, float* g, float* b) const {
+  void concrete(const float* x, const float* y, const Footprints& f, float* r, float* g, float* b) const {
     // Slabs 4 m x 3 m with 12 mm joints, each slab its own shade.
     constexpr float kSlabX = 4.0f, kSlabY = 3.0f, kJoint = 0.012f;
     float stains[kLanes], grain[kLanes];
-    fbm(x, y, f, n, 6.0f, 0.2f, seed_ ^ 0xC0FFEEU, 0.5f, stains);
-    fbm(x, y, f, n, 0.05f, 0.003f, seed_ ^ 0xBEEFU, 0.7f, grain);
-    for (int i = 0; i < n; ++i) {
+    fbm(x, y, f, 6.0f, 0.2f, seed_ ^ 0xC0FFEEU, 0.5f, stains);
+    fbm(x, y, f, 0.05f, 0.003f, seed_ ^ 0xBEEFU, 0.7f, grain);
+    for (int i = 0; i < kLanes; ++i) {
       float fx, fy;
       const int32_t sx = floor_split(x[i] / kSlabX, fx), sy = floor_split(y[i] / kSlabY, fy);
       const float shade = 0.92f + 0.16f * hash_unit(sx, sy, seed_);
       const float k = shade * (1.0f + 0.18f * stains[i]) * (1.0f + 0.25f * grain[i]);
       // Distance to the nearest joint, and the joint's share of the footprint.
       const float d = std::min(std::min(fx, 1.0f - fx) * kSlabX, std::min(fy, 1.0f - fy) * kSlabY);
-      const float half = 0.5f * std::max(f[i], kJoint);
-      const float coverage = std::clamp((half - d) / half, 0.0f, 1.0f) * std::min(1.0f, kJoint / std::max(f[i], 1e-6f));
+      const float half = 0.5f * std::max(f.width[i], kJoint);
+      const float coverage = std::clamp((half - d) / half, 0.0f, 1.0f) * std::min(1.0f, kJoint / std::max(f.width[i], 1e-6f));
       const float joint = 1.0f - 0.65f * coverage;
       r[i] = 0.42f * k * joint;
       g[i] = 0.41f * k * joint;
@@ -189,11 +205,11 @@ class ProceduralGround final : public GroundTexture {
     }
   }
 
-  void soil(const float* x, const float* y, const float* f, int n, float* r, float* g, float* b) const {
+  void soil(const float* x, const float* y, const Footprints& f, float* r, float* g, float* b) const {
     float moisture[kLanes], clods[kLanes];
-    fbm(x, y, f, n, 15.0f, 1.0f, seed_, 0.5f, moisture);
-    fbm(x, y, f, n, 0.6f, 0.005f, seed_ ^ 0x50F7U, 0.65f, clods);
-    for (int i = 0; i < n; ++i) {
+    fbm(x, y, f, 15.0f, 1.0f, seed_, 0.5f, moisture);
+    fbm(x, y, f, 0.6f, 0.005f, seed_ ^ 0x50F7U, 0.65f, clods);
+    for (int i = 0; i < kLanes; ++i) {
       const float t = std::clamp(0.4f + 0.8f * moisture[i], 0.0f, 1.0f);
       const float k = 1.0f + 0.5f * clods[i];
       r[i] = lerp(0.22f, 0.11f, t) * k;
@@ -202,14 +218,14 @@ class ProceduralGround final : public GroundTexture {
     }
   }
 
-  void gravel(const float* x, const float* y, const float* f, int n, float* r, float* g, float* b) const {
+  void gravel(const float* x, const float* y, const Footprints& f, float* r, float* g, float* b) const {
     constexpr float kStone = 0.03f;  // metres
     float tint[kLanes];
-    fbm(x, y, f, n, 8.0f, 1.0f, seed_, 0.5f, tint);
-    for (int i = 0; i < n; ++i) {
+    fbm(x, y, f, 8.0f, 1.0f, seed_, 0.5f, tint);
+    for (int i = 0; i < kLanes; ++i) {
       const float k = 1.0f + 0.2f * tint[i];
       float mr = 0.26f * k, mg = 0.25f * k, mb = 0.23f * k;
-      const float resolved = band_limit(kStone, f[i]);
+      const float resolved = band_limit(kStone, f.width[i]);
       if (resolved > 0.0f) {
         // Worley cells: the nearest stone centre decides the stone's shade.
         float tx, ty;

@@ -30,12 +30,13 @@ constexpr int kMaxGroundLanes = 16;
 
 struct GroundLookup {
   int count = 0;
-  float x[kMaxGroundLanes];        // world position, metres
-  float y[kMaxGroundLanes];
+  // Lanes past count are read (and their results dropped): zero, not garbage.
+  float x[kMaxGroundLanes] = {};   // world position, metres
+  float y[kMaxGroundLanes] = {};
   // Footprint: ground-plane offsets (metres) to the neighbouring pixel in
   // image x (dxx, dxy) and image y (dyx, dyy).
-  float dxx[kMaxGroundLanes], dxy[kMaxGroundLanes];
-  float dyx[kMaxGroundLanes], dyy[kMaxGroundLanes];
+  float dxx[kMaxGroundLanes] = {}, dxy[kMaxGroundLanes] = {};
+  float dyx[kMaxGroundLanes] = {}, dyy[kMaxGroundLanes] = {};
   float width(int i) const;        // the larger footprint side
 };
 
