@@ -144,7 +144,7 @@ class ProceduralGround final : public GroundTexture {
       case GroundFamily::kSoil: soil(x, y, f, red, green, blue); break;
       default: gravel(x, y, f, red, green, blue); break;
     }
-    for (int i = 0; i < kLanes; ++i) {
+    for (int i = 0; i < n; ++i) {
       r[i] = red[i];
       g[i] = green[i];
       b[i] = blue[i];

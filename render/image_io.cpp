@@ -29,8 +29,14 @@ struct SrgbTable {
 }  // namespace
 
 std::vector<uint8_t> to_srgb8(const LinearImage& image) {
+  std::vector<uint8_t> out;
+  to_srgb8(image, out);
+  return out;
+}
+
+void to_srgb8(const LinearImage& image, std::vector<uint8_t>& out) {
   static const SrgbTable table;
-  std::vector<uint8_t> out(image.rgb.size());
+  out.resize(image.rgb.size());  // every byte is written below
   const size_t row = size_t(image.width) * 3;
   tbb::parallel_for(0, image.height, [&](int y) {
     // Raw pointers and no branches: the loop vectorises (a gather from the
@@ -46,7 +52,6 @@ std::vector<uint8_t> to_srgb8(const LinearImage& image) {
       o[i] = uint8_t(lut[int(l * SrgbTable::kSize + 0.5f)]);
     }
   });
-  return out;
 }
 
 const char* image_extension(ImageFormat format) {

@@ -11,8 +11,9 @@
 
 namespace ldy::render {
 
-// 8-bit sRGB, interleaved RGB, row-major.
+// 8-bit sRGB, interleaved RGB, row-major; the second form reuses `out`.
 std::vector<uint8_t> to_srgb8(const LinearImage& image);
+void to_srgb8(const LinearImage& image, std::vector<uint8_t>& out);
 
 // Writes an 8-bit RGB image; the format follows the file extension (.png, .jpg).
 // Throws std::runtime_error naming the file; never leaves a partial file.

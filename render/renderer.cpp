@@ -563,11 +563,11 @@ void FrameRenderer::render_tile(int frame, const PinholeCamera& cam, const Frame
       // Ground reflectance is filtered over the whole pixel footprint, so it is
       // looked up once per pixel, at its first sample that lands on the ground.
       float ground[3][kPacket] = {};
-      bool have_ground[kPacket] = {};
+      int have_ground[kPacket] = {};  // int, not bool, like the other lane masks
       uint32_t pixel[kPacket];
       for (int k = 0; k < kPacket; ++k) {
         const int x = px + (k & 3), y = py + (k >> 2);
-        valid[k] = (x < x1 && y < y1) ? -1 : 0;
+        valid[k] = (x < x1) & (y < y1) ? -1 : 0;
         pixel[k] = uint32_t(y) * uint32_t(width) + uint32_t(x);
       }
       // The lens at each lane's pixel centre: where its ray points (undistorted
@@ -685,7 +685,7 @@ void FrameRenderer::render_tile(int frame, const PinholeCamera& cam, const Frame
         // lookups.
         int known_ground = 1;
         for (int k = 0; k < kPacket; ++k)
-          known_ground &= (valid[k] == 0) | ((primary.hit.geomID[k] == ground_geom) & int(have_ground[k]));
+          known_ground &= (valid[k] == 0) | ((primary.hit.geomID[k] == ground_geom) & have_ground[k]);
 
         // Loop B: hit geometry, footprints and shadow rays, branch-free over
         // all lanes; lanes that missed compute garbage that is masked off.
@@ -762,7 +762,7 @@ void FrameRenderer::render_tile(int frame, const PinholeCamera& cam, const Frame
         // not looked up yet: the whole packet goes to the texture in order.
         int new_ground = !known_ground;
         for (int k = 0; k < kPacket; ++k)
-          new_ground &= (valid[k] != 0) & (primary.hit.geomID[k] == ground_geom) & int(!have_ground[k]);
+          new_ground &= (valid[k] != 0) & (primary.hit.geomID[k] == ground_geom) & !have_ground[k];
         if (known_ground) {
           for (int c = 0; c < 3; ++c)
             for (int k = 0; k < kPacket; ++k) albedo[c][k] = ground[c][k];
@@ -776,7 +776,7 @@ void FrameRenderer::render_tile(int frame, const PinholeCamera& cam, const Frame
             lookup.dyx[k] = dpdv[0][k] * scale;
             lookup.dyy[k] = dpdv[1][k] * scale;
             lookup_lane[k] = k;
-            have_ground[k] = true;
+            have_ground[k] = 1;
           }
           lookup.count = kPacket;
         }
@@ -815,7 +815,7 @@ void FrameRenderer::render_tile(int frame, const PinholeCamera& cam, const Frame
             lookup.dyx[i] = dpdv[0][k] * scale;
             lookup.dyy[i] = dpdv[1][k] * scale;
             lookup_lane[i] = k;
-            have_ground[k] = true;
+            have_ground[k] = 1;
           }
         }
         if (lookup.count > 0) {

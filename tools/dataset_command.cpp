@@ -7,7 +7,6 @@
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
-#include <future>
 #include <map>
 #include <memory>
 #include <set>
@@ -31,6 +30,7 @@
 #include "render/renderer.h"
 #include "scenes/recipe.h"
 #include "scenes/scene_loader.h"
+#include "tools/frame_writer.h"
 
 namespace ldy::tools {
 
@@ -218,14 +218,14 @@ void render_sequence(const SequencePlan& s, const RunIdentity& run, const fs::pa
   const render::RayScene ray_scene(d);
   const render::FrameRenderer renderer(ray_scene);
   std::vector<annotations::FrameRecord> records;
-  std::future<void> pending;
+  PipelinedFrameWriter writer;
   render::LinearImage image;  // reused frame to frame
   for (int frame : s.frames) {
     const std::string name = image_name(s, frame);
-    auto pixels = std::make_shared<std::vector<uint8_t>>();
+    std::vector<uint8_t>& pixels = writer.buffer();
     arena.execute([&] {
       renderer.render(frame, image);
-      *pixels = render::to_srgb8(image);
+      render::to_srgb8(image, pixels);
     });
     annotations::FrameRecord r = render::compute_ground_truth(ray_scene, renderer, frame, name);
     r.image = "JPEGImages/" + name;
@@ -235,23 +235,17 @@ void render_sequence(const SequencePlan& s, const RunIdentity& run, const fs::pa
     for_voc.image = name;
     const annotations::VocAnnotation voc = annotations::voc_from_record(for_voc, "JPEGImages");
     records.push_back(r);
-    if (pending.valid()) {
-      pending.get();
-      maybe_kill(++frames_written);
-    }
+    if (writer.wait()) maybe_kill(++frames_written);
     const std::string image_path = (out / "JPEGImages" / name).string();
     const std::string xml_path = (out / "Annotations" / (stem(name) + ".xml")).string();
     const int w = image.width, h = image.height, q = d.output.jpeg_quality;
-    pending = std::async(std::launch::async, [=] {
-      render::write_image_rgb8(image_path, w, h, *pixels, q);
+    writer.start([=](const std::vector<uint8_t>& rgb8) {
+      render::write_image_rgb8(image_path, w, h, rgb8, q);
       annotations::write_voc(xml_path, voc);
     });
     progress.add(1);
   }
-  if (pending.valid()) {
-    pending.get();
-    maybe_kill(++frames_written);
-  }
+  if (writer.wait()) maybe_kill(++frames_written);
   // The sequence's parameters, then its records: the records file marks the
   // sequence complete for --resume.
   json params = {{"id", s.id},

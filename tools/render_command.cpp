@@ -3,7 +3,6 @@
 #include <chrono>
 #include <cstdio>
 #include <filesystem>
-#include <future>
 #include <memory>
 #include <vector>
 
@@ -22,6 +21,7 @@
 #include "render/renderer.h"
 #include "scenes/scene_loader.h"
 #include "tools/default_scene.h"
+#include "tools/frame_writer.h"
 
 namespace ldy::tools {
 
@@ -90,7 +90,7 @@ int run_render(const RenderOptions& options) {
     const render::FrameRenderer renderer(ray_scene);
     std::vector<annotations::FrameRecord> records;
     records.reserve(frames.size());
-    std::future<void> pending_write;
+    PipelinedFrameWriter writer;
     render::LinearImage image;  // reused frame to frame
     // The video goes to a temporary name and is renamed when complete.
     std::unique_ptr<cv::VideoWriter> video;
@@ -107,21 +107,21 @@ int run_render(const RenderOptions& options) {
       const int frame = frames[i];
       char name[64];
       std::snprintf(name, sizeof name, "frame_%05d%s", frame, render::image_extension(scene.output.format));
-      auto pixels = std::make_shared<std::vector<uint8_t>>();
+      std::vector<uint8_t>& pixels = writer.buffer();
       arena.execute([&] {
         renderer.render(frame, image);
-        *pixels = render::to_srgb8(image);
+        render::to_srgb8(image, pixels);
       });
       records.push_back(render::compute_ground_truth(ray_scene, renderer, frame, name));
       // Encode and write this frame while the next one renders.
-      if (pending_write.valid()) pending_write.get();
+      writer.wait();
       const std::string path = (out / name).string();
       const int width = image.width, height = image.height, quality = scene.output.jpeg_quality;
       cv::VideoWriter* video_writer = video.get();
-      pending_write = std::async(std::launch::async, [path, pixels, width, height, quality, video_writer] {
-        render::write_image_rgb8(path, width, height, *pixels, quality);
+      writer.start([path, width, height, quality, video_writer](const std::vector<uint8_t>& rgb8) {
+        render::write_image_rgb8(path, width, height, rgb8, quality);
         if (video_writer) {
-          cv::Mat rgb(height, width, CV_8UC3, pixels->data()), bgr;
+          cv::Mat rgb(height, width, CV_8UC3, const_cast<uint8_t*>(rgb8.data())), bgr;
           cv::cvtColor(rgb, bgr, cv::COLOR_RGB2BGR);
           video_writer->write(bgr);
         }
@@ -132,7 +132,7 @@ int run_render(const RenderOptions& options) {
         spdlog::info("rendered {}/{} frames, {:.1f} frames/s", i + 1, frames.size(), (i + 1) / elapsed);
       }
     }
-    if (pending_write.valid()) pending_write.get();
+    writer.wait();
     annotations::write_records((out / "groundtruth.jsonl").string(), records);
     if (video) {
       video->release();
