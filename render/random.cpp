@@ -70,6 +70,11 @@ void philox_words_lanes(uint64_t seed, RandomStream stream, uint32_t a, const ui
     uint32_t* const out[4] = {out0 + k, out1 + k, out2 + k, out3 + k};
     philox_block<4>(key0, key1, a, d, b + k, c + k, out);
   }
+  // Two vectors at a time: a packet's draws at 4 samples per pixel.
+  for (; k + 32 <= n; k += 32) {
+    uint32_t* const out[4] = {out0 + k, out1 + k, out2 + k, out3 + k};
+    philox_block<2>(key0, key1, a, d, b + k, c + k, out);
+  }
   for (; k + 16 <= n; k += 16) {
     uint32_t* const out[4] = {out0 + k, out1 + k, out2 + k, out3 + k};
     philox_block<1>(key0, key1, a, d, b + k, c + k, out);

@@ -78,17 +78,20 @@ TEST(Determinism, TheSeedChangesTheSamples) {
 // The packet draws (vectorised where the CPU allows) are Random123's Philox
 // numbers: 83 lanes cover the 64-lane blocks, the 16-lane ones and the tail.
 TEST(Determinism, PhiloxLanesAreTheScalarDraws) {
-  constexpr int kLanes = 83;
+  // 115 = 64 + 32 + 16 + 3: every block width of the vector path, and the scalar rest.
+  constexpr int kLanes = 115;
   uint32_t b[kLanes], c[kLanes], out[4][kLanes];
   for (int k = 0; k < kLanes; ++k) {
     b[k] = 0x9E3779B9u * uint32_t(k + 1);
     c[k] = uint32_t(k / 7) ^ 0xFFFF0000u;
   }
   const uint64_t seed = 0x0123456789ABCDEFull;
-  philox_words_lanes(seed, RandomStream::kPixelSample, 77, b, c, kLanes, out[0], out[1], out[2], out[3]);
-  for (int k = 0; k < kLanes; ++k) {
-    const auto w = philox_words(seed, RandomStream::kPixelSample, 77, b[k], c[k]);
-    for (int i = 0; i < 4; ++i) ASSERT_EQ(out[i][k], w[i]) << "lane " << k << " word " << i;
+  for (int n : {kLanes, 32, 7}) {
+    philox_words_lanes(seed, RandomStream::kPixelSample, 77, b, c, n, out[0], out[1], out[2], out[3]);
+    for (int k = 0; k < n; ++k) {
+      const auto w = philox_words(seed, RandomStream::kPixelSample, 77, b[k], c[k]);
+      for (int i = 0; i < 4; ++i) ASSERT_EQ(out[i][k], w[i]) << n << " lanes: lane " << k << " word " << i;
+    }
   }
 }
 
