@@ -549,6 +549,10 @@ void FrameRenderer::render_tile(int frame, const PinholeCamera& cam, const Frame
     primary.ray.mask[k] = shadow.mask[k] = 0xFFFFFFFFu;
     primary.ray.id[k] = shadow.id[k] = unsigned(k);
     primary.ray.flags[k] = shadow.flags[k] = 0;
+    // The camera's origin; with motion, each sample sets its own.
+    ray_org[0][k] = primary.ray.org_x[k] = origin[0];
+    ray_org[1][k] = primary.ray.org_y[k] = origin[1];
+    ray_org[2][k] = primary.ray.org_z[k] = origin[2];
   }
   for (int py = y0; py < y1; py += 4)
     for (int px = x0; px < x1; px += 4) {
@@ -609,9 +613,6 @@ void FrameRenderer::render_tile(int frame, const PinholeCamera& cam, const Frame
           sample_u[k] = u;
           sample_v[k] = v;
           const float dcx = (u - cx) * inv_f, dcy = (v - cy) * inv_f;
-          ray_org[0][k] = primary.ray.org_x[k] = origin[0];
-          ray_org[1][k] = primary.ray.org_y[k] = origin[1];
-          ray_org[2][k] = primary.ray.org_z[k] = origin[2];
           ray_dir[0][k] = primary.ray.dir_x[k] = axis[0][0] * dcx + axis[1][0] * dcy + axis[2][0];
           ray_dir[1][k] = primary.ray.dir_y[k] = axis[0][1] * dcx + axis[1][1] * dcy + axis[2][1];
           ray_dir[2][k] = primary.ray.dir_z[k] = axis[0][2] * dcx + axis[1][2] * dcy + axis[2][2];
@@ -881,10 +882,11 @@ void FrameRenderer::render_tile(int frame, const PinholeCamera& cam, const Frame
         }
       }
       const float inv_spp = 1.0f / float(spp);
-      for (int k = 0; k < kPacket; ++k) {
-        const int x = px + (k & 3), y = py + (k >> 2);
-        if (x >= x1 || y >= y1) continue;
-        for (int c = 0; c < 3; ++c) image.at(x, y, c) = sum[c][k] * inv_spp;
+      const int columns = std::min(4, x1 - px);
+      for (int row = 0; row < std::min(4, y1 - py); ++row) {
+        float* out = &image.at(px, py + row, 0);
+        for (int i = 0; i < columns; ++i)
+          for (int c = 0; c < 3; ++c) out[3 * i + c] = sum[c][4 * row + i] * inv_spp;
       }
     }
 }
