@@ -691,7 +691,7 @@ void FrameRenderer::render_tile(int frame, const PinholeCamera& cam, const Frame
         // Loop B: hit geometry, footprints and shadow rays, branch-free over
         // all lanes; lanes that missed compute garbage that is masked off.
         // Split into short loops, each simple enough for the compiler's SIMD.
-        float t[kPacket], n[3][kPacket], inv_n_dot_d[kPacket];
+        float t[kPacket], n[3][kPacket];
 #pragma GCC ivdep
         for (int k = 0; k < kPacket; ++k) {
           // Bitwise, not &&: a short circuit is a branch, and branches stop SIMD.
@@ -707,8 +707,6 @@ void FrameRenderer::render_tile(int frame, const PinholeCamera& cam, const Frame
           n[0][k] = nx * flip;
           n[1][k] = ny * flip;
           n[2][k] = nz * flip;
-          const float n_dot_d = n[0][k] * dx + n[1][k] * dy + n[2][k] * dz;
-          inv_n_dot_d[k] = 1.0f / (n_dot_d != 0.0f ? n_dot_d : -1.0f);
           const float cs = n[0][k] * sun[0] + n[1][k] * sun[1] + n[2][k] * sun[2];
           cos_sun[k] = hit ? std::max(cs, 0.0f) : 0.0f;
         }
@@ -742,8 +740,10 @@ void FrameRenderer::render_tile(int frame, const PinholeCamera& cam, const Frame
 #pragma GCC ivdep
           for (int k = 0; k < kPacket; ++k) {
             const float dx = ray_dir[0][k], dy = ray_dir[1][k], dz = ray_dir[2][k];
-            const float ku = (n[0][k] * ddu[0] + n[1][k] * ddu[1] + n[2][k] * ddu[2]) * inv_n_dot_d[k];
-            const float kv = (n[0][k] * ddv[0] + n[1][k] * ddv[1] + n[2][k] * ddv[2]) * inv_n_dot_d[k];
+            const float n_dot_d = n[0][k] * dx + n[1][k] * dy + n[2][k] * dz;
+            const float inv_n_dot_d = 1.0f / (n_dot_d != 0.0f ? n_dot_d : -1.0f);
+            const float ku = (n[0][k] * ddu[0] + n[1][k] * ddu[1] + n[2][k] * ddu[2]) * inv_n_dot_d;
+            const float kv = (n[0][k] * ddv[0] + n[1][k] * ddv[1] + n[2][k] * ddv[2]) * inv_n_dot_d;
             const float ts = t[k] * sample_spacing;
             // Ray differentials on the hit's tangent plane, per sample spacing.
             dpdu[0][k] = ts * (ddu[0] - ku * dx);
