@@ -47,7 +47,8 @@ double MarkerPattern::albedo(double x, double y) const {
 double MarkerPattern::filtered_albedo(double x, double y, double du_x, double du_y, double dv_x,
                                       double dv_y) const {
   // Sub-sample spacing must resolve the spoke width (Nyquist on 0.015 W).
-  const double extent = std::max(std::hypot(du_x, du_y), std::hypot(dv_x, dv_y));
+  // Plain roots, not std::hypot (a slow libm call): footprints cannot overflow.
+  const double extent = std::sqrt(std::max(du_x * du_x + du_y * du_y, dv_x * dv_x + dv_y * dv_y));
   const int n = std::clamp(int(std::ceil(extent / MarkerGeometry::kSpokeHalfWidth)), 1, 6);
   if (n == 1) {
     const double a = albedo(x, y);
