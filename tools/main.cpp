@@ -1,5 +1,10 @@
 // ldy: synthetic drone-landing data and the lightDenseYOLO marker tracker.
+#include <cerrno>
 #include <cstdio>
+#include <cstring>
+#include <filesystem>
+
+#include <unistd.h>
 
 #include <CLI/CLI.hpp>
 
@@ -8,9 +13,28 @@
 #include "tools/render_command.h"
 #include "tools/stress_command.h"
 #include "tools/track_command.h"
-#include "tools/train_command.h"
+#include "tools/training_commands.h"
+
+namespace {
+
+// The training commands link libtorch, whose loading and static set-up take
+// half a second before main() runs. They live in a second program, ldy-train,
+// beside this one, and ldy hands it the whole command line; every other
+// command starts in milliseconds.
+int run_training_program(char** argv) {
+  std::error_code error;
+  const std::filesystem::path self = std::filesystem::read_symlink("/proc/self/exe", error);
+  const std::string program = ((error ? std::filesystem::path(argv[0]) : self).parent_path() / "ldy-train").string();
+  ::execv(program.c_str(), argv);
+  std::fprintf(stderr, "ldy %s: cannot run %s: %s\n", argv[1], program.c_str(), std::strerror(errno));
+  return 2;
+}
+
+}  // namespace
 
 int main(int argc, char** argv) {
+  if (argc > 1 && ldy::tools::is_training_command(argv[1])) return run_training_program(argv);
+
   CLI::App app{"ldy: synthetic drone-landing data and the lightDenseYOLO marker tracker"};
   app.require_subcommand(1);
   app.set_version_flag("--version", std::string("ldy ") + LDY_VERSION);
@@ -83,85 +107,8 @@ int main(int argc, char** argv) {
       ->check(CLI::IsMember({"yolo", "coco"}));
   convert_cmd->add_option("--out", convert_out, "Output folder")->required();
 
-  ldy::training::TrainOptions train;
-  auto add_data_options = [&](CLI::App* cmd) {
-    cmd->add_option("--data", train.data_dir, "VOC-layout dataset (ldy generate's, or any with class 'marker')")
-        ->required()
-        ->check(CLI::ExistingDirectory);
-    cmd->add_option("--split", train.train_split, "Training split list (ImageSets/Main/NAME.txt)")->capture_default_str();
-    cmd->add_option("--curriculum", train.curriculum,
-                    "Phases SIZES@SHARE[/FRAME_SHARE] separated by ';' (docs/training.md)")
-        ->capture_default_str();
-    cmd->add_option("--images", train.images, "Training images over the whole run")->capture_default_str();
-    cmd->add_option("--batch", train.batch, "Images per step")->capture_default_str();
-    cmd->add_option("--seed", train.seed, "Seed of the weights and of every sample")->capture_default_str();
-  };
-  CLI::App* train_cmd = app.add_subcommand(
-      "train", "Train lightDenseYOLO (libtorch, CPU) with checkpoints, --resume and --time-budget");
-  add_data_options(train_cmd);
-  train_cmd->add_option("--out", train.out_dir, "Run folder: checkpoint.pt, state.json, log.jsonl")->required();
-  train_cmd->add_option("--val-split", train.val_split, "Validation split list")->capture_default_str();
-  train_cmd->add_flag("--resume", train.resume, "Continue the run in --out (same options)");
-  train_cmd->add_option("--time-budget", train.time_budget_s, "Stop with a checkpoint after this many seconds (0: none)")
-      ->capture_default_str();
-  train_cmd->add_option("--max-steps", train.max_steps, "Stop with a checkpoint after this many steps (0: none)")
-      ->capture_default_str();
-  train_cmd->add_option("--checkpoint-interval", train.checkpoint_interval_s, "Seconds between checkpoints")
-      ->capture_default_str();
-  train_cmd->add_option("--threads", train.threads, "libtorch threads (results are bit-identical per count)")
-      ->capture_default_str();
-  train_cmd->add_option("--epoch-images", train.epoch_images, "Images between validations")->capture_default_str();
-  train_cmd->add_option("--lr", train.learning_rate, "Base learning rate (Table 6: 0.0001)")->capture_default_str();
-  train_cmd->add_option("--momentum", train.momentum, "SGD momentum")->capture_default_str();
-  train_cmd->add_option("--decay", train.weight_decay, "Weight decay")->capture_default_str();
-  train_cmd->add_option("--burn-in", train.burn_in_steps, "Steps of Darknet burn-in")->capture_default_str();
-  train_cmd->add_option("--objectness", train.objectness, "Objectness loss: mse (Darknet, the paper) or bce")
-      ->capture_default_str()
-      ->check(CLI::IsMember({"mse", "bce"}));
-  train_cmd->add_option("--anchors", train.anchors, "kmeans (on the training boxes) or yolov2 (the paper's priors)")
-      ->capture_default_str()
-      ->check(CLI::IsMember({"kmeans", "yolov2"}));
-  train_cmd->add_flag("--gray", train.network.gray_input, "Gray input: the mean of R, G and B (section 4.1)");
-  train_cmd->add_option("--growth", train.network.growth, "Dense growth rate (Table 3: 32)")->capture_default_str();
-  train_cmd->add_option("--block1-layers", train.network.block1_layers, "Layers of dense block 1 (6)")
-      ->capture_default_str();
-  train_cmd->add_option("--block2-layers", train.network.block2_layers, "Layers of dense block 2 (12)")
-      ->capture_default_str();
-  train_cmd->add_option("--stem-channels", train.network.stem_channels, "Stem convolution width (64)")
-      ->capture_default_str();
-  train_cmd->add_option("--bottleneck-width", train.network.bottleneck_width, "Bottleneck 1x1 width (128)")
-      ->capture_default_str();
-  train_cmd->add_option("--transition-channels", train.network.transition1_channels, "Transition 1 width (128)")
-      ->capture_default_str();
-  train_cmd->add_option("--transition2-channels", train.network.transition2_channels, "Transition 2 width (256)")
-      ->capture_default_str();
-  train_cmd->add_option("--lateral-channels", train.network.lateral_channels, "Lateral bottleneck width (32)")
-      ->capture_default_str();
-  train_cmd->add_option("--head-channels", train.network.head_channels, "Inner head width (320)")
-      ->capture_default_str();
-  train_cmd->add_option("--val-images", train.val_images, "Validation images per epoch")->capture_default_str();
-  train_cmd->add_option("--val-size", train.val_size, "Full-frame validation input size")->capture_default_str();
-  train_cmd->add_option("--val-crop-size", train.val_crop_size, "Crop validation input size")->capture_default_str();
-  train_cmd->add_flag("--quiet", train.quiet, "No progress lines");
-
-  int anchor_samples = 4000;
-  CLI::App* anchors_cmd = app.add_subcommand(
-      "anchors", "Print k-means anchors for a dataset and curriculum, beside YOLO v2's priors");
-  add_data_options(anchors_cmd);
-  anchors_cmd->add_option("--samples", anchor_samples, "Training samples whose boxes are clustered")
-      ->capture_default_str();
-
-  ldy::training::ExportOptions export_options;
-  CLI::App* export_cmd = app.add_subcommand("export", "Write a trained run as ONNX (opset 11-13) for OpenCV DNN");
-  export_cmd->add_option("--run", export_options.run_dir, "Run folder of ldy train")
-      ->required()
-      ->check(CLI::ExistingDirectory);
-  export_cmd->add_option("--out", export_options.out_path, "ONNX file to write")->required();
-  export_cmd->add_option("--opset", export_options.opset, "ONNX opset")
-      ->capture_default_str()
-      ->check(CLI::Range(11, 13));
-  export_cmd->add_option("--input-size", export_options.input_size, "Declared input size (multiple of 32)")
-      ->capture_default_str();
+  // Training runs in ldy-train (see run_training_program); listed here for --help.
+  for (const auto& command : ldy::tools::kTrainingCommands) app.add_subcommand(command.name, command.description);
 
   ldy::tools::TrackOptions track;
   CLI::App* track_cmd = app.add_subcommand(
@@ -213,6 +160,13 @@ int main(int argc, char** argv) {
   stress_cmd->add_flag("--quick", stress.quick, "Only the two ends of each sweep");
   stress_cmd->add_flag("--quiet", stress.quiet, "No progress or tables");
 
+  // CLI11 would only say that a subcommand is required.
+  const std::string first = argc > 1 ? argv[1] : "";
+  if (!first.empty() && first[0] != '-' &&
+      app.get_subcommands([&](CLI::App* command) { return command->check_name(first); }).empty()) {
+    std::fprintf(stderr, "ldy: unknown command '%s' (ldy --help lists them)\n", argv[1]);
+    return 2;
+  }
   CLI11_PARSE(app, argc, argv);
 
   if (render_cmd->parsed()) {
@@ -236,8 +190,5 @@ int main(int argc, char** argv) {
   if (stress_cmd->parsed()) return ldy::tools::run_stress(stress);
   if (eval_cmd->parsed()) return ldy::tools::run_eval(eval);
   if (track_cmd->parsed()) return ldy::tools::run_track(track);
-  if (train_cmd->parsed()) return ldy::tools::run_train_command(train);
-  if (anchors_cmd->parsed()) return ldy::tools::run_anchors_command(train, anchor_samples);
-  if (export_cmd->parsed()) return ldy::tools::run_export_command(export_options);
   return 0;
 }
