@@ -1,5 +1,6 @@
-// Scratch files for tests. ctest runs tests in parallel processes, so every
-// path carries the process id.
+// Scratch files for tests. ctest runs tests in parallel processes, so each
+// process has its own folder, ldy_test_<pid> in the temporary folder, removed
+// when the process exits normally (a crashed test leaves its files to read).
 #pragma once
 
 #include <filesystem>
@@ -11,10 +12,24 @@
 
 namespace ldy::testing {
 
-// A path under the temporary folder, removed if it exists.
+// This process's scratch folder.
+inline const std::filesystem::path& scratch_folder() {
+  struct Folder {
+    std::filesystem::path path =
+        std::filesystem::temp_directory_path() / ("ldy_test_" + std::to_string(::getpid()));
+    Folder() { std::filesystem::create_directories(path); }
+    ~Folder() {
+      std::error_code ignored;
+      std::filesystem::remove_all(path, ignored);
+    }
+  };
+  static const Folder folder;
+  return folder.path;
+}
+
+// A path in the scratch folder, removed if it exists.
 inline std::filesystem::path fresh_path(const std::string& name) {
-  const auto p = std::filesystem::temp_directory_path() /
-                 ("ldy_test_" + std::to_string(::getpid()) + "_" + name);
+  const auto p = scratch_folder() / name;
   std::filesystem::remove_all(p);
   return p;
 }

@@ -8,6 +8,7 @@
 
 #include "render/ray_scene.h"
 #include "tests/render/image_measure.h"
+#include "tests/test_files.h"
 
 namespace ldy::render {
 namespace {
@@ -73,8 +74,7 @@ TEST(Rendering, BoxCastsAShadowOfSkyLightOnly) {
 
 TEST(Rendering, GroundImageIsLaidAtItsRealWorldScale) {
   // A 64x64 checkerboard of 8-texel squares at 0.05 m per texel: 0.4 m squares.
-  const auto dir = std::filesystem::temp_directory_path() / "ldy_test_ground_image";
-  std::filesystem::create_directories(dir);
+  const auto dir = ldy::testing::fresh_dir("ground_image");
   const std::string path = (dir / "checker.png").string();
   std::vector<uint8_t> texels(64 * 64 * 3);
   for (int y = 0; y < 64; ++y)

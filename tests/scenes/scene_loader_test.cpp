@@ -8,6 +8,8 @@
 
 #include <gtest/gtest.h>
 
+#include "tests/test_files.h"
+
 namespace ldy::scenes {
 namespace {
 
@@ -185,13 +187,13 @@ TEST(Recipe, DDroneCDB2RecipeHasTheTablesImageCount) {
 }
 
 TEST(Recipe, BadRecipesNameTheLine) {
-  const std::string path = (std::filesystem::temp_directory_path() / "ldy_bad_recipe.yaml").string();
+  const std::string path = ldy::testing::fresh_path("bad_recipe.yaml").string();
   for (const char* text : {"recipe:\n  - {scene: nothere.yaml, sequences: 1, images: 3}\n",
                            "recipe:\n  - {scene: default.yaml, sequences: 0, images: 3}\n",
                            "recipe:\n  - {scene: default.yaml, images: 3, colour: red}\n"}) {
     std::ofstream(path) << text;
     std::filesystem::copy_file(std::string(LDY_SOURCE_DIR) + "/scenes/default.yaml",
-                               std::filesystem::temp_directory_path() / "default.yaml",
+                               ldy::testing::scratch_folder() / "default.yaml",
                                std::filesystem::copy_options::overwrite_existing);
     try {
       load_recipe(path);

@@ -89,8 +89,7 @@ TEST(RenderCommand, WritesAnMp4TheCameraWay) {
   RenderOptions o;
   o.scene_path = write_scene("video", kSmallScene);
   o.out_dir = fresh("render_video").string();
-  o.video_path = (fs::temp_directory_path() / "ldy_test_render.mp4").string();
-  fs::remove(o.video_path);
+  o.video_path = testing::fresh_path("render.mp4").string();
   o.frames = 5;
   o.quiet = true;
   ASSERT_EQ(run_render(o), 0);
