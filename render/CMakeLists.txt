@@ -21,6 +21,9 @@ target_link_libraries(ldy_render
 include(CheckCXXCompilerFlag)
 check_cxx_compiler_flag(-mprefer-vector-width=512 LDY_HAS_PREFER_512)
 if(LDY_NATIVE AND LDY_HAS_PREFER_512)
-  set_source_files_properties(renderer.cpp ground_texture.cpp PROPERTIES COMPILE_OPTIONS
+  set_source_files_properties(renderer.cpp ground_texture.cpp marker_pattern.cpp PROPERTIES COMPILE_OPTIONS
                               "-mprefer-vector-width=512;-fno-math-errno")
 endif()
+# The marker's lane path must give filtered_albedo's values exactly (a test
+# checks): no fused multiply-adds in one path and not the other.
+set_property(SOURCE marker_pattern.cpp APPEND PROPERTY COMPILE_OPTIONS -ffp-contract=off)

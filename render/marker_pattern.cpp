@@ -1,7 +1,10 @@
+#include "render/intrinsics.h"  // first: Eigen's AVX-512 packets use them
 #include "render/marker_pattern.h"
 
 #include <algorithm>
 #include <cmath>
+
+#include <Eigen/Core>
 
 namespace ldy::render {
 
@@ -69,6 +72,36 @@ double MarkerPattern::filtered_albedo(double x, double y, double du_x, double du
   }
   if (count == 0) return albedo(std::clamp(x, -0.5, 0.5), std::clamp(y, -0.5, 0.5));
   return sum / count;
+}
+
+void MarkerPattern::filtered_albedo_lanes(const float* x, const float* y, const float* du_x, const float* du_y,
+                                          const float* dv_x, const float* dv_y, float* out) const {
+  // Eigen's packet arithmetic, not the compiler's vectoriser, which gives up
+  // on these selects.
+  using Lanes = Eigen::Array<double, kMarkerLanes, 1>;
+  using Mask = Eigen::Array<bool, kMarkerLanes, 1>;
+  auto load = [](const float* v) { return Eigen::Map<const Eigen::Array<float, kMarkerLanes, 1>>(v).cast<double>(); };
+  constexpr double kHalf = MarkerGeometry::kSpokeHalfWidth, kInvSqrt2 = 0.70710678118654752;
+  constexpr double kC = MarkerGeometry::kCentreDiscRadius, kR = MarkerGeometry::kRingOuterRadius;
+  constexpr double kO = MarkerGeometry::kOuterDiscRadius;
+  const Lanes x0 = load(x), y0 = load(y), ux = load(du_x), uy = load(du_y), vx = load(dv_x), vy = load(dv_y);
+  // Where filtered_albedo takes one point (n == 1), its value is albedo() at
+  // the point clamped onto the sheet (clamping changes nothing on it):
+  // albedo()'s comparisons, as selects.
+  const Lanes extent = (ux * ux + uy * uy).max(vx * vx + vy * vy).sqrt();
+  const Mask fine = (extent / kHalf).ceil() <= 1.0 && x0.isFinite() && y0.isFinite();
+  const Lanes px = x0.max(-0.5).min(0.5), py = y0.max(-0.5).min(0.5);
+  const Lanes r2 = px * px + py * py;
+  const Mask wedge = with_wedge_ ? Mask(px >= 0.0 && py > px) : Mask::Constant(false);
+  const Mask spoke = py.abs() < kHalf || px.abs() < kHalf || (px - py).abs() * kInvSqrt2 < kHalf ||
+                     (px + py).abs() * kInvSqrt2 < kHalf;
+  const Mask white = ((r2 < kC * kC || r2 >= kR * kR) != wedge) != spoke;  // each inverts
+  const Lanes inner = white.select(Lanes::Constant(inks_.white), Lanes::Constant(inks_.black));
+  const Lanes outer = wedge.select(Lanes::Constant(inks_.white), Lanes::Constant(inks_.dark_grey));
+  const Lanes value = (r2 >= kO * kO).select(outer, inner);
+  for (int k = 0; k < kMarkerLanes; ++k)
+    out[k] = float(fine[k] && tag_.cells == 0 ? value[k]
+                                             : filtered_albedo(x[k], y[k], du_x[k], du_y[k], dv_x[k], dv_y[k]));
 }
 
 double MarkerPattern::mean_albedo() const {

@@ -52,6 +52,13 @@ class MarkerPattern {
   double filtered_albedo(double x, double y, double du_x, double du_y, double dv_x,
                          double dv_y) const;
 
+  // filtered_albedo at kMarkerLanes points, the same values. The common case
+  // at close range, a footprint finer than the spokes on the landing marker,
+  // runs in SIMD lanes; other points take filtered_albedo.
+  static constexpr int kMarkerLanes = 16;
+  void filtered_albedo_lanes(const float* x, const float* y, const float* du_x, const float* du_y,
+                             const float* dv_x, const float* dv_y, float* out) const;
+
   // Mean reflectance of the whole sheet, by dense numerical integration.
   double mean_albedo() const;
 

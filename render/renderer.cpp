@@ -483,6 +483,9 @@ void FrameRenderer::render_tile(int frame, const PinholeCamera& cam, const Frame
   const float marker_scale = float(1.0 / d.marker.size_m);
   const float mcos = float(marker_from_world_d(0, 0)), msin = float(marker_from_world_d(0, 1));
   const float mx = float(marker_centre.x()), my = float(marker_centre.y());
+  // Sheet coordinates in units of W (the sheet lies flat at z = 0).
+  auto sheet_x = [&](float wx, float wy) { return (mcos * wx + msin * wy) * marker_scale; };
+  auto sheet_y = [&](float wx, float wy) { return (-msin * wx + mcos * wy) * marker_scale; };
   const unsigned marker_geom = scene_.marker_geometry(), boxes_geom = scene_.boxes_geometry();
   const unsigned decals_geom = scene_.decals_geometry(), ground_geom = scene_.ground_geometry();
   const float inf = std::numeric_limits<float>::infinity();
@@ -761,9 +764,11 @@ void FrameRenderer::render_tile(int frame, const PinholeCamera& cam, const Frame
         double decal_value = -1.0;
         // The next most common case: a pixel's first samples, all on ground
         // not looked up yet: the whole packet goes to the texture in order.
-        int new_ground = !known_ground;
-        for (int k = 0; k < kPacket; ++k)
+        int new_ground = !known_ground, on_marker = !known_ground;
+        for (int k = 0; k < kPacket; ++k) {
           new_ground &= (valid[k] != 0) & (primary.hit.geomID[k] == ground_geom) & !have_ground[k];
+          on_marker &= (valid[k] != 0) & (primary.hit.geomID[k] == marker_geom);
+        }
         if (known_ground) {
           for (int c = 0; c < 3; ++c)
             for (int k = 0; k < kPacket; ++k) albedo[c][k] = ground[c][k];
@@ -780,8 +785,23 @@ void FrameRenderer::render_tile(int frame, const PinholeCamera& cam, const Frame
             have_ground[k] = 1;
           }
           lookup.count = kPacket;
+        } else if (on_marker) {
+          // A packet on the sheet (close range): the pattern in lanes.
+          float x[kPacket], y[kPacket], ux[kPacket], uy[kPacket], vx[kPacket], vy[kPacket], a[kPacket];
+          for (int k = 0; k < kPacket; ++k) {
+            const float ox = hit_point[0][k] - mx, oy = hit_point[1][k] - my;
+            x[k] = sheet_x(ox, oy);
+            y[k] = sheet_y(ox, oy);
+            ux[k] = sheet_x(dpdu[0][k], dpdu[1][k]);
+            uy[k] = sheet_y(dpdu[0][k], dpdu[1][k]);
+            vx[k] = sheet_x(dpdv[0][k], dpdv[1][k]);
+            vy[k] = sheet_y(dpdv[0][k], dpdv[1][k]);
+          }
+          scene_.marker_pattern().filtered_albedo_lanes(x, y, ux, uy, vx, vy, a);
+          for (int c = 0; c < 3; ++c)
+            for (int k = 0; k < kPacket; ++k) albedo[c][k] = a[k];
         }
-        for (int k = 0; k < kPacket && !known_ground && !new_ground; ++k) {
+        for (int k = 0; k < kPacket && !known_ground && !new_ground && !on_marker; ++k) {
           if (!valid[k]) continue;
           const unsigned geom = primary.hit.geomID[k];
           if (missed[k]) {
@@ -789,9 +809,6 @@ void FrameRenderer::render_tile(int frame, const PinholeCamera& cam, const Frame
             const Rgb sky = sky_.sky_radiance(dir) * gain_;
             for (int c = 0; c < 3; ++c) sky_rgb[c][k] = float(sky[c]);
           } else if (geom == marker_geom) {
-            // Sheet coordinates in units of W (the sheet lies flat at z = 0).
-            auto sheet_x = [&](float wx, float wy) { return (mcos * wx + msin * wy) * marker_scale; };
-            auto sheet_y = [&](float wx, float wy) { return (-msin * wx + mcos * wy) * marker_scale; };
             const float ox = hit_point[0][k] - mx, oy = hit_point[1][k] - my;
             const float a = float(scene_.marker_pattern().filtered_albedo(
                 sheet_x(ox, oy), sheet_y(ox, oy), sheet_x(dpdu[0][k], dpdu[1][k]),

@@ -1,6 +1,8 @@
 #include "render/marker_pattern.h"
 
+#include <algorithm>
 #include <cmath>
+#include <cstdint>
 
 #include <gtest/gtest.h>
 
@@ -72,6 +74,40 @@ TEST(MarkerPattern, FilteringPreservesTheMeanAndBlursSpokes) {
   const double mean = m.mean_albedo();
   EXPECT_GT(mean, ink.black);
   EXPECT_LT(mean, ink.white);
+}
+
+TEST(MarkerPattern, LanesGiveFilteredAlbedosValues) {
+  // Points on and off the sheet, on spoke and zone edges, with footprints
+  // finer than the spokes (the lane path) and coarser (filtered_albedo's own).
+  const MarkerPattern marker, decoy(MarkerInks{}, false);
+  constexpr int kLanes = MarkerPattern::kMarkerLanes;
+  uint32_t state = 12345;
+  auto uniform = [&](float lo, float hi) {
+    state = state * 1664525u + 1013904223u;
+    return lo + (hi - lo) * float(state >> 8) * (1.0f / 16777216.0f);
+  };
+  int lane_points = 0;
+  for (int round = 0; round < 400; ++round) {
+    float x[kLanes], y[kLanes], ux[kLanes], uy[kLanes], vx[kLanes], vy[kLanes], got[kLanes];
+    for (int k = 0; k < kLanes; ++k) {
+      const bool on_edge = k % 4 == 0;  // exactly on a spoke's edge or a zone's radius
+      x[k] = on_edge ? float(MarkerGeometry::kSpokeHalfWidth) : uniform(-0.6f, 0.6f);
+      y[k] = on_edge ? float(MarkerGeometry::kRingOuterRadius) : uniform(-0.6f, 0.6f);
+      const float scale = round % 3 == 0 ? 0.03f : 0.005f;  // coarse or fine
+      ux[k] = uniform(-scale, scale);
+      uy[k] = uniform(-scale, scale);
+      vx[k] = uniform(-scale, scale);
+      vy[k] = uniform(-scale, scale);
+      lane_points += std::max(std::hypot(ux[k], uy[k]), std::hypot(vx[k], vy[k])) <= MarkerGeometry::kSpokeHalfWidth;
+    }
+    for (const MarkerPattern* pattern : {&marker, &decoy}) {
+      pattern->filtered_albedo_lanes(x, y, ux, uy, vx, vy, got);
+      for (int k = 0; k < kLanes; ++k)
+        ASSERT_EQ(got[k], float(pattern->filtered_albedo(x[k], y[k], ux[k], uy[k], vx[k], vy[k])))
+            << "round " << round << " lane " << k << " at (" << x[k] << ", " << y[k] << ")";
+    }
+  }
+  EXPECT_GT(lane_points, 2000);  // the lane path itself was exercised
 }
 
 }  // namespace
