@@ -526,6 +526,31 @@ void FrameRenderer::render_tile(int frame, const PinholeCamera& cam, const Frame
   int missed[kPacket];  // int, not bool: 32-bit masks keep the lane loops in one vector width
   GroundLookup lookup;
   int lookup_lane[kPacket];
+  // Whether a lane's pixel has its ground reflectance (int, not bool, like
+  // the other lane masks); cleared per packet.
+  int have_ground[kPacket];
+  // Lane k's hit as the texture's lookup i, over the whole pixel's footprint.
+  const float footprint_scale = 1.0f / sample_spacing;
+  auto queue_ground_lookup = [&](int i, int k) {
+    lookup.x[i] = hit_point[0][k];
+    lookup.y[i] = hit_point[1][k];
+    lookup.dxx[i] = dpdu[0][k] * footprint_scale;
+    lookup.dxy[i] = dpdu[1][k] * footprint_scale;
+    lookup.dyx[i] = dpdv[0][k] * footprint_scale;
+    lookup.dyy[i] = dpdv[1][k] * footprint_scale;
+    lookup_lane[i] = k;
+    have_ground[k] = 1;
+  };
+  // Lane k's hit and footprint in sheet coordinates (units of W).
+  auto to_sheet = [&](int k, float& x, float& y, float& ux, float& uy, float& vx, float& vy) {
+    const float ox = hit_point[0][k] - mx, oy = hit_point[1][k] - my;
+    x = sheet_x(ox, oy);
+    y = sheet_y(ox, oy);
+    ux = sheet_x(dpdu[0][k], dpdu[1][k]);
+    uy = sheet_y(dpdu[0][k], dpdu[1][k]);
+    vx = sheet_x(dpdv[0][k], dpdv[1][k]);
+    vy = sheet_y(dpdv[0][k], dpdv[1][k]);
+  };
 
   const DenormalsAreZero denormals_are_zero;
   const RTCScene shadow_scene = scene_.shadow_handle();
@@ -570,7 +595,7 @@ void FrameRenderer::render_tile(int frame, const PinholeCamera& cam, const Frame
       // Ground reflectance is filtered over the whole pixel footprint, so it is
       // looked up once per pixel, at its first sample that lands on the ground.
       float ground[3][kPacket] = {};
-      int have_ground[kPacket] = {};  // int, not bool, like the other lane masks
+      std::fill(std::begin(have_ground), std::end(have_ground), 0);
       uint32_t pixel[kPacket];
       for (int k = 0; k < kPacket; ++k) {
         const int x = px + (k & 3), y = py + (k >> 2);
@@ -773,30 +798,12 @@ void FrameRenderer::render_tile(int frame, const PinholeCamera& cam, const Frame
           for (int c = 0; c < 3; ++c)
             for (int k = 0; k < kPacket; ++k) albedo[c][k] = ground[c][k];
         } else if (new_ground) {
-          const float scale = 1.0f / sample_spacing;  // back to the pixel footprint
-          for (int k = 0; k < kPacket; ++k) {
-            lookup.x[k] = hit_point[0][k];
-            lookup.y[k] = hit_point[1][k];
-            lookup.dxx[k] = dpdu[0][k] * scale;
-            lookup.dxy[k] = dpdu[1][k] * scale;
-            lookup.dyx[k] = dpdv[0][k] * scale;
-            lookup.dyy[k] = dpdv[1][k] * scale;
-            lookup_lane[k] = k;
-            have_ground[k] = 1;
-          }
+          for (int k = 0; k < kPacket; ++k) queue_ground_lookup(k, k);
           lookup.count = kPacket;
         } else if (on_marker) {
           // A packet on the sheet (close range): the pattern in lanes.
           float x[kPacket], y[kPacket], ux[kPacket], uy[kPacket], vx[kPacket], vy[kPacket], a[kPacket];
-          for (int k = 0; k < kPacket; ++k) {
-            const float ox = hit_point[0][k] - mx, oy = hit_point[1][k] - my;
-            x[k] = sheet_x(ox, oy);
-            y[k] = sheet_y(ox, oy);
-            ux[k] = sheet_x(dpdu[0][k], dpdu[1][k]);
-            uy[k] = sheet_y(dpdu[0][k], dpdu[1][k]);
-            vx[k] = sheet_x(dpdv[0][k], dpdv[1][k]);
-            vy[k] = sheet_y(dpdv[0][k], dpdv[1][k]);
-          }
+          for (int k = 0; k < kPacket; ++k) to_sheet(k, x[k], y[k], ux[k], uy[k], vx[k], vy[k]);
           scene_.marker_pattern().filtered_albedo_lanes(x, y, ux, uy, vx, vy, a);
           for (int c = 0; c < 3; ++c)
             for (int k = 0; k < kPacket; ++k) albedo[c][k] = a[k];
@@ -809,11 +816,9 @@ void FrameRenderer::render_tile(int frame, const PinholeCamera& cam, const Frame
             const Rgb sky = sky_.sky_radiance(dir) * gain_;
             for (int c = 0; c < 3; ++c) sky_rgb[c][k] = float(sky[c]);
           } else if (geom == marker_geom) {
-            const float ox = hit_point[0][k] - mx, oy = hit_point[1][k] - my;
-            const float a = float(scene_.marker_pattern().filtered_albedo(
-                sheet_x(ox, oy), sheet_y(ox, oy), sheet_x(dpdu[0][k], dpdu[1][k]),
-                sheet_y(dpdu[0][k], dpdu[1][k]), sheet_x(dpdv[0][k], dpdv[1][k]),
-                sheet_y(dpdv[0][k], dpdv[1][k])));
+            float x, y, ux, uy, vx, vy;
+            to_sheet(k, x, y, ux, uy, vx, vy);
+            const float a = float(scene_.marker_pattern().filtered_albedo(x, y, ux, uy, vx, vy));
             albedo[0][k] = albedo[1][k] = albedo[2][k] = a;
           } else if (geom == boxes_geom) {
             const Eigen::Vector3d& a = d.boxes[primary.hit.primID[k] / 6].albedo;
@@ -824,16 +829,7 @@ void FrameRenderer::render_tile(int frame, const PinholeCamera& cam, const Frame
           } else if (have_ground[k]) {
             for (int c = 0; c < 3; ++c) albedo[c][k] = ground[c][k];
           } else {
-            const int i = lookup.count++;
-            const float scale = 1.0f / sample_spacing;  // back to the pixel footprint
-            lookup.x[i] = hit_point[0][k];
-            lookup.y[i] = hit_point[1][k];
-            lookup.dxx[i] = dpdu[0][k] * scale;
-            lookup.dxy[i] = dpdu[1][k] * scale;
-            lookup.dyx[i] = dpdv[0][k] * scale;
-            lookup.dyy[i] = dpdv[1][k] * scale;
-            lookup_lane[i] = k;
-            have_ground[k] = 1;
+            queue_ground_lookup(lookup.count++, k);
           }
         }
         if (lookup.count > 0) {
