@@ -58,7 +58,13 @@ if(LDY_BUILD_TESTS)
   add_subdirectory(tests)
 endif()
 
+# Google Benchmark is optional: without it the benchmarks are left out, and the
+# build says so.
 if(LDY_BUILD_BENCHMARKS)
-  find_package(benchmark REQUIRED)
-  add_subdirectory(bench)
+  find_package(benchmark QUIET)
+  if(benchmark_FOUND)
+    add_subdirectory(bench)
+  else()
+    message(STATUS "Google Benchmark (libbenchmark-dev) not found: bench/ is not built")
+  endif()
 endif()

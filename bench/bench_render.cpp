@@ -98,7 +98,7 @@ void time_render_command(benchmark::State& state, const std::string& scene_path,
 void BM_RenderCommand(benchmark::State& state) { time_render_command(state, "", "ldy_bench_command"); }
 BENCHMARK(BM_RenderCommand)->Unit(benchmark::kMillisecond)->UseRealTime()->Iterations(1);
 
-// The same command with every camera effect on (the camera-effects issue):
+// The same command with every camera effect on :
 // motion blur (a 10 ms shutter, each of the 4 samples at its own time), a
 // 20 ms rolling shutter, wind jitter, sensor noise, fog, lens distortion,
 // distractors and the drone's shadow. 1/100 s at ISO 100 in the afternoon sun

@@ -3,9 +3,9 @@
 //   build/bench/ldy_bench_tracker --benchmark_repetitions=3 --benchmark_report_aggregates_only=true
 //
 // BM_DetectorForward/S: the full Table 3 network (random weights) in OpenCV
-//   DNN at S x S, 2 threads: ms per frame (issue 5 asks for 320).
+//   DNN at S x S, 2 threads: ms per frame (320 is the paper's input).
 // BM_TrainStep/S: one libtorch SGD step of the full network on a batch of 8
-//   at S x S, 2 threads: images per second (issue 5 asks for 160 and 320).
+//   at S x S, 2 threads: images per second (160: the crops, 320: the full frame).
 // BM_Track/full_frame: ldy track end to end on a 1280 x 720 MP4 of the whole
 //   default descent (246 frames, 50 m to 1 m; decode, track, JSON): frames
 //   per second, with crops

@@ -3,16 +3,20 @@
 # Idempotent: a second run installs nothing and does not touch apt's lists.
 set -euo pipefail
 
+# Each line says who needs it. libopenimageio-dev's CMake config names
+# /usr/bin/iconvert, which only openimageio-tools ships (a Recommends, and apt
+# runs here with --no-install-recommends): without it `cmake` stops.
 packages=(
-  build-essential cmake pkg-config ccache
-  libembree-dev libopenimageio-dev
-  libopencv-dev libopencv-contrib-dev
+  build-essential cmake pkg-config ccache                        # the build
+  libembree-dev libopenimageio-dev openimageio-tools             # render/
+  libopencv-dev libopencv-contrib-dev                            # tracker/, video, baselines
   libeigen3-dev libtbb-dev libyaml-cpp-dev nlohmann-json3-dev libpugixml-dev
   libcli11-dev libspdlog-dev librandom123-dev
-  libgtest-dev libgmock-dev libbenchmark-dev
-  libtorch-dev libonnx-dev libprotobuf-dev protobuf-compiler
-  libapriltag-dev
-  python3
+  libtorch-dev libonnx-dev libprotobuf-dev protobuf-compiler     # training/, export
+  libapriltag-dev                                                # the AprilTag baseline
+  libgtest-dev libgmock-dev                                      # the tests
+  libbenchmark-dev                                               # bench/ (optional: skipped without it)
+  python3 python3-torchvision                                    # tests: the real VOC/COCO readers
 )
 
 missing=()

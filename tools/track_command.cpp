@@ -96,6 +96,23 @@ class OverlayWriter {
 
 }  // namespace
 
+std::string truth_summary_text(const tracker::TrackSummary& summary) {
+  char text[512];
+  std::snprintf(text, sizeof text, "recall (IoU >= 0.5) %.3f of %d marker frames; centre error mean %.2f px, median %.2f px; ",
+                summary.recall(), summary.marker_frames, summary.mean_center_error_px(),
+                summary.median_center_error_px());
+  std::string out = text;
+  if (summary.direction_errors_deg.empty()) {
+    out += "direction not measured on any frame; ";
+  } else {
+    std::snprintf(text, sizeof text, "direction error mean %.2f deg, median %.2f deg, known on %.0f %% of frames; ",
+                  summary.mean_direction_error_deg(), summary.median_direction_error_deg(),
+                  100.0 * summary.direction_known_share());
+    out += text;
+  }
+  return out + std::to_string(summary.false_outputs) + " false outputs";
+}
+
 int run_track(const TrackOptions& options, tracker::TrackSummary* summary_out) {
   try {
     tracker::TrackerOptions tracker_options;
@@ -216,13 +233,7 @@ int run_track(const TrackOptions& options, tracker::TrackSummary* summary_out) {
     if (!options.quiet) {
       std::printf("ldy track: %d frames of %s, %.1f frames/s (tracker only, %s)\n", summary.frames,
                   source->description().c_str(), summary.fps(), options.method.c_str());
-      if (source->has_truth())
-        std::printf("ldy track: recall (IoU >= 0.5) %.3f of %d marker frames; centre error mean %.2f px, median %.2f px;"
-                    " direction error mean %.2f deg, median %.2f deg, known on %.0f %% of frames; %d false outputs\n",
-                    summary.recall(), summary.marker_frames, summary.mean_center_error_px(),
-                    summary.median_center_error_px(), summary.mean_direction_error_deg(),
-                    summary.median_direction_error_deg(), 100.0 * summary.direction_known_share(),
-                    summary.false_outputs);
+      if (source->has_truth()) std::printf("ldy track: %s\n", truth_summary_text(summary).c_str());
     }
     if (summary_out) *summary_out = summary;
     return 0;

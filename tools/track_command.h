@@ -25,6 +25,10 @@ struct TrackOptions {
 // The model file the tracker uses when none is given.
 std::string default_model_path();
 
+// The summary line against the ground truth: recall, centre error, direction
+// error (or that no frame had a direction), false outputs.
+std::string truth_summary_text(const tracker::TrackSummary& summary);
+
 // Returns the exit status; prints errors naming the file. `summary` (if not
 // null) receives the figures against the ground truth.
 int run_track(const TrackOptions& options, tracker::TrackSummary* summary = nullptr);

@@ -1,5 +1,5 @@
 // The baselines the paper compares against, behind one interface, so that
-// ldy track writes the same JSON lines for all of them (issue 7):
+// ldy track writes the same JSON lines for all of them:
 //  - OpenCV 4.6 contrib trackers (Figure 19): kcf, csrt, mil, and the legacy
 //    tld and medianflow;
 //  - atm: adaptive template matching, the 2017 paper's method, as we read it:
