@@ -45,6 +45,7 @@ find_package(Torch REQUIRED)
 find_package(ONNX REQUIRED)
 
 add_subdirectory(annotations)
+add_subdirectory(dataset)
 add_subdirectory(render)
 add_subdirectory(scenes)
 add_subdirectory(tracker)

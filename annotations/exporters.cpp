@@ -27,10 +27,11 @@ VocBox voc_from_yolo(const YoloBox& y, int width, int height) {
   return b;
 }
 
-std::string yolo_label_text(const VocAnnotation& voc) {
+std::string yolo_label_text(const VocAnnotation& voc, bool keep_difficult) {
   std::string out;
   char line[128];
   for (const VocObject& o : voc.objects) {
+    if (o.difficult && !keep_difficult) continue;
     const YoloBox y = yolo_from_voc(o.box, voc.width, voc.height);
     std::snprintf(line, sizeof line, "%d %.6f %.6f %.6f %.6f\n", y.class_id, y.cx, y.cy, y.w, y.h);
     out += line;
@@ -61,6 +62,19 @@ std::array<double, 4> coco_bbox_from_voc(const VocBox& b) {
           double(b.ymax - b.ymin + 1)};
 }
 
+std::array<double, 4> coco_bbox_from_continuous(const std::array<double, 4>& b) {
+  return {b[0] + 0.5, b[1] + 0.5, b[2] - b[0], b[3] - b[1]};
+}
+
+void assign_coco_ids(std::vector<DatasetImage*>& images) {
+  int annotation_id = 1;
+  for (size_t i = 0; i < images.size(); ++i) {
+    images[i]->coco_image_id = int(i) + 1;
+    images[i]->coco_first_annotation_id = annotation_id;
+    annotation_id += int(images[i]->voc.objects.size());
+  }
+}
+
 nlohmann::json coco_document(const std::vector<const DatasetImage*>& images) {
   using nlohmann::json;
   json doc;
@@ -68,27 +82,35 @@ nlohmann::json coco_document(const std::vector<const DatasetImage*>& images) {
   doc["licenses"] = json::array();
   doc["categories"] = json::array({{{"id", 1}, {"name", "marker"}, {"supercategory", "landing"}}});
   json image_list = json::array(), annotation_list = json::array();
-  int annotation_id = 1;
-  for (size_t i = 0; i < images.size(); ++i) {
-    const DatasetImage& im = *images[i];
-    const int image_id = int(i) + 1;
-    json image = {{"id", image_id}, {"file_name", im.voc.filename}, {"width", im.voc.width},
+  for (const DatasetImage* image : images) {
+    const DatasetImage& im = *image;
+    if (im.coco_image_id <= 0) throw std::logic_error("coco_document: " + im.id + " has no COCO id");
+    json entry = {{"id", im.coco_image_id}, {"file_name", im.voc.filename}, {"width", im.voc.width},
                   {"height", im.voc.height}};
     if (im.record) {
       json extra;
       if (im.record->altitude_m) extra["altitude_m"] = *im.record->altitude_m;
       if (im.record->sequence) extra["sequence"] = *im.record->sequence;
       if (!im.record->conditions.is_null()) extra["conditions"] = im.record->conditions;
-      image["ldy"] = extra;
+      entry["ldy"] = extra;
     }
-    image_list.push_back(image);
+    image_list.push_back(entry);
+    int annotation_id = im.coco_first_annotation_id;
     for (const VocObject& o : im.voc.objects) {
-      const auto bbox = coco_bbox_from_voc(o.box);
-      json a = {{"id", annotation_id++}, {"image_id", image_id}, {"category_id", 1},
-                {"bbox", bbox},          {"area", bbox[2] * bbox[3]}, {"iscrowd", 0}};
-      json extra = {{"truncated", o.truncated}, {"difficult", o.difficult}};
+      // Our datasets have one object, the marker, whose exact box is the record's.
+      const bool exact = im.record && im.record->bbox_px && im.voc.objects.size() == 1;
+      const auto bbox = exact ? coco_bbox_from_continuous(*im.record->bbox_px) : coco_bbox_from_voc(o.box);
+      const double x0 = bbox[0], y0 = bbox[1], x1 = bbox[0] + bbox[2], y1 = bbox[1] + bbox[3];
+      json a = {{"id", annotation_id++},
+                {"image_id", im.coco_image_id},
+                {"category_id", 1},
+                {"bbox", bbox},
+                {"area", bbox[2] * bbox[3]},
+                {"segmentation", json::array({json::array({x0, y0, x1, y0, x1, y1, x0, y1})})},
+                {"iscrowd", 0}};
+      json extra = {{"truncated", o.truncated}, {"difficult", o.difficult}, {"exact_box", exact}};
       if (im.record) {
-        if (im.record->center_px) extra["center_px"] = *im.record->center_px;
+        if (im.record->center_px) extra["center_px"] = *im.record->center_px;  // ldy's pixel convention
         if (im.record->direction_deg) extra["direction_deg"] = *im.record->direction_deg;
         extra["visible_fraction"] = im.record->visible_fraction;
       }

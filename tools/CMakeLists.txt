@@ -7,7 +7,7 @@ add_library(ldy_commands render_command.cpp dataset_command.cpp track_command.cp
             stress_command.cpp)
 target_compile_definitions(ldy_commands PRIVATE LDY_VERSION="${PROJECT_VERSION}" LDY_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 target_include_directories(ldy_commands PUBLIC ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/generated)
-target_link_libraries(ldy_commands PUBLIC ldy_tracker ldy_evaluation ldy_scenes ldy_render ldy_annotations
+target_link_libraries(ldy_commands PUBLIC ldy_dataset ldy_tracker ldy_evaluation ldy_scenes ldy_render ldy_annotations
                       PRIVATE TBB::tbb spdlog::spdlog OpenImageIO::OpenImageIO ${OpenCV_LIBS})
 target_include_directories(ldy_commands SYSTEM PRIVATE ${OpenCV_INCLUDE_DIRS})
 

@@ -21,7 +21,10 @@
 #include "annotations/atomic_file.h"
 #include "annotations/exporters.h"
 #include "annotations/frame_record.h"
+#include "annotations/seed_json.h"
 #include "annotations/voc.h"
+#include "dataset/convert.h"
+#include "dataset/reader_rules.h"
 #include "render/ground_truth.h"
 #include "render/image_io.h"
 #include "render/random.h"
@@ -185,7 +188,7 @@ json conditions_of(const render::SceneDescription& d, const render::FrameExposur
           {"iso", e.iso},
           {"sensor_noise", d.sensor.noise},
           {"fog_visibility_m", d.atmosphere.fog_visibility_m > 0.0 ? json(d.atmosphere.fog_visibility_m) : json(nullptr)},
-          {"seed", seed}};
+          {"seed", annotations::seed_to_json(seed)}};
 }
 
 std::string image_name(const SequencePlan& s, int frame) {
@@ -209,6 +212,9 @@ void maybe_kill(int frames_written) {
 struct RunIdentity {
   std::string source;  // the scene or recipe file as given
   uint64_t base_seed = 1;
+  // VOC's <folder> names the dataset (VOC2007, VOC2012); ours is named after
+  // its scene or recipe file, the same in every shard.
+  std::string dataset_name() const { return fs::path(source).stem().string(); }
 };
 
 void render_sequence(const SequencePlan& s, const RunIdentity& run, const fs::path& out,
@@ -232,7 +238,7 @@ void render_sequence(const SequencePlan& s, const RunIdentity& run, const fs::pa
     r.conditions = conditions_of(d, renderer.exposure(frame), r, s.seed);
     annotations::FrameRecord for_voc = r;
     for_voc.image = name;
-    const annotations::VocAnnotation voc = annotations::voc_from_record(for_voc, "JPEGImages");
+    const annotations::VocAnnotation voc = annotations::voc_from_record(for_voc, run.dataset_name());
     records.push_back(r);
     if (writer.wait()) maybe_kill(++frames_written);
     const std::string image_path = (out / "JPEGImages" / name).string();
@@ -250,11 +256,11 @@ void render_sequence(const SequencePlan& s, const RunIdentity& run, const fs::pa
   json params = {{"id", s.id},
                  {"index", s.index},
                  {"scene", s.scene_path},
-                 {"seed", s.seed},
+                 {"seed", annotations::seed_to_json(s.seed)},
                  {"frames", s.frames},
                  {"resolved_scene", s.scene.resolved_yaml},
                  {"source", run.source},
-                 {"base_seed", run.base_seed},
+                 {"base_seed", annotations::seed_to_json(run.base_seed)},
                  {"version", LDY_VERSION}};
   annotations::write_text_atomically((out / "sequences" / (s.id + ".json")).string(), params.dump(2) + "\n");
   annotations::write_records((out / "sequences" / (s.id + ".jsonl")).string(), records);
@@ -326,7 +332,8 @@ std::map<std::string, Assignment> assign_splits(const std::map<std::string, Sequ
 void finalize(const fs::path& dir) {
   const auto seqs = read_sequences(dir);
   if (seqs.empty()) throw std::runtime_error(dir.string() + ": no finished sequence to list");
-  const uint64_t base_seed = seqs.begin()->second.params.at("base_seed").get<uint64_t>();
+  const uint64_t base_seed = annotations::seed_from_json(seqs.begin()->second.params.at("base_seed"),
+                                                         seqs.begin()->first + ".json: base_seed");
   const std::string source = seqs.begin()->second.params.at("source").get<std::string>();
   const auto assignment = assign_splits(seqs, base_seed);
   std::vector<annotations::FrameRecord> all;
@@ -348,16 +355,37 @@ void finalize(const fs::path& dir) {
     manifest_sequences.push_back(entry);
   }
   annotations::write_records((dir / "groundtruth.jsonl").string(), all);
+  // VOC's lists: the main sets (trainval = train + val, as VOCDetection and
+  // the devkit expect), the paper's folds, and per class "<id>  1" (present),
+  // "<id> -1" (absent) or "<id>  0" (present but difficult).
+  lists["trainval"] = lists["train"];
+  lists["trainval"].insert(lists["trainval"].end(), lists["val"].begin(), lists["val"].end());
+  std::map<std::string, int> presence;
+  for (const auto& r : all) {
+    const annotations::VocAnnotation voc = annotations::voc_from_record(r, "");
+    presence[stem(r.image)] = voc.objects.empty() ? -1 : voc.objects[0].difficult ? 0 : 1;
+  }
   fs::create_directories(dir / "ImageSets" / "Main");
-  for (const char* name : {"train", "val", "test", "fold1_train", "fold1_test", "fold2_train", "fold2_test"}) {
+  const fs::path main = dir / "ImageSets" / "Main";
+  for (const char* name :
+       {"train", "val", "trainval", "test", "fold1_train", "fold1_test", "fold2_train", "fold2_test"}) {
     std::string text;
     for (const auto& id : lists[name]) text += id + "\n";
-    annotations::write_text_atomically((dir / "ImageSets" / "Main" / (std::string(name) + ".txt")).string(), text);
+    annotations::write_text_atomically((main / (std::string(name) + ".txt")).string(), text);
+  }
+  for (const char* name : {"train", "val", "trainval", "test"}) {
+    std::string text;
+    char flag[8];
+    for (const auto& id : lists[name]) {
+      std::snprintf(flag, sizeof flag, " %2d\n", presence[id]);
+      text += id + flag;
+    }
+    annotations::write_text_atomically((main / ("marker_" + std::string(name) + ".txt")).string(), text);
   }
   json manifest = {{"program", "ldy"},
                    {"version", LDY_VERSION},
                    {"source", source},
-                   {"base_seed", base_seed},
+                   {"base_seed", annotations::seed_to_json(base_seed)},
                    {"images", all.size()},
                    {"sequences", manifest_sequences}};
   annotations::write_text_atomically((dir / "manifest.json").string(), manifest.dump(2) + "\n");
@@ -400,7 +428,7 @@ int run_generate(const GenerateOptions& o) {
     return 2;
   }
   const fs::path out(o.out_dir);
-  const json run = {{"source", o.scene_path}, {"base_seed", base_seed}, {"sequences", plan.size()},
+  const json run = {{"source", o.scene_path}, {"base_seed", annotations::seed_to_json(base_seed)}, {"sequences", plan.size()},
                     {"frames", o.frames ? json(*o.frames) : json(nullptr)},
                     {"shard", std::to_string(o.shard_index) + "/" + std::to_string(o.shard_count)}};
   if (has_entries(out)) {
@@ -615,68 +643,39 @@ int run_validate(const std::string& dir_text) {
   return defects.empty() ? 0 : 1;
 }
 
-int run_convert(const std::string& dir_text, const std::string& format, const std::string& out_text) {
-  const fs::path dir(dir_text), out(out_text);
+int run_convert(const std::string& dir, const std::string& format, const std::string& out_dir, bool keep_difficult) {
   try {
-    if (format != "yolo" && format != "coco") throw std::runtime_error("--to must be yolo or coco");
-    std::map<std::string, annotations::FrameRecord> records;
-    if (fs::exists(dir / "groundtruth.jsonl"))
-      for (auto& r : annotations::read_records((dir / "groundtruth.jsonl").string())) records[stem(r.image)] = r;
-    std::map<std::string, annotations::DatasetImage> images;
-    if (!fs::is_directory(dir / "Annotations")) throw std::runtime_error((dir / "Annotations").string() + ": missing folder");
-    for (const auto& e : fs::directory_iterator(dir / "Annotations")) {
-      if (e.path().extension() != ".xml") continue;
-      annotations::DatasetImage im;
-      im.id = e.path().stem().string();
-      im.voc = annotations::read_voc(e.path().string());
-      for (const auto& o : im.voc.objects)
-        if (o.name != "marker") throw std::runtime_error(e.path().string() + ": class '" + o.name + "' is not 'marker'");
-      auto it = records.find(im.id);
-      im.record = it == records.end() ? nullptr : &it->second;
-      images[im.id] = im;
-    }
-    if (images.empty()) throw std::runtime_error(dir_text + ": no annotations");
-    std::map<std::string, std::vector<std::string>> splits;
-    for (const char* name : {"train", "val", "test"}) {
-      std::ifstream in(dir / "ImageSets" / "Main" / (std::string(name) + ".txt"));
-      std::string id;
-      while (in >> id) {
-        if (!images.count(id)) throw std::runtime_error(std::string(name) + ".txt: '" + id + "' has no annotation");
-        splits[name].push_back(id);
-      }
-    }
-    fs::create_directories(out);
-    if (format == "yolo") {
-      fs::create_directories(out / "labels");
-      for (const auto& [id, im] : images)
-        annotations::write_text_atomically((out / "labels" / (id + ".txt")).string(), annotations::yolo_label_text(im.voc));
-      annotations::write_text_atomically((out / "classes.txt").string(), "marker\n");
-      std::string yaml = "# Ultralytics data file\npath: " + fs::absolute(dir).string() + "\n";
-      for (const auto& [name, ids] : splits) {
-        std::string text;
-        for (const auto& id : ids) text += fs::absolute(dir / "JPEGImages" / images[id].voc.filename).string() + "\n";
-        annotations::write_text_atomically((out / (name + ".txt")).string(), text);
-        yaml += name + ": " + fs::absolute(out / (name + ".txt")).string() + "\n";
-      }
-      yaml += "names:\n  0: marker\n";
-      annotations::write_text_atomically((out / "data.yaml").string(), yaml);
-    } else {
-      auto write = [&](const std::string& name, const std::vector<std::string>& ids) {
-        std::vector<const annotations::DatasetImage*> list;
-        for (const auto& id : ids) list.push_back(&images.at(id));
-        annotations::write_text_atomically((out / ("instances_" + name + ".json")).string(),
-                                           annotations::coco_document(list).dump() + "\n");
-      };
-      std::vector<std::string> all;
-      for (const auto& [id, im] : images) all.push_back(id);
-      write("all", all);
-      for (const auto& [name, ids] : splits) write(name, ids);
-    }
+    dataset::ConvertOptions o;
+    o.dataset_dir = dir;
+    o.out_dir = out_dir;
+    o.keep_difficult = keep_difficult;
+    if (format == "yolo")
+      o.format = dataset::ExportFormat::kYolo;
+    else if (format == "coco")
+      o.format = dataset::ExportFormat::kCoco;
+    else
+      throw std::runtime_error("--to must be yolo or coco");
+    dataset::convert(o);
   } catch (const std::exception& e) {
     std::fprintf(stderr, "ldy convert: %s\n", e.what());
     return 1;
   }
   return 0;
+}
+
+int run_validate_for_reader(const std::string& dir, const std::string& reader) {
+  dataset::Reader r;
+  if (reader == "voc") r = dataset::Reader::kVoc;
+  else if (reader == "coco") r = dataset::Reader::kCoco;
+  else if (reader == "yolo") r = dataset::Reader::kYolo;
+  else {
+    std::fprintf(stderr, "ldy validate: --for must be voc, coco or yolo, not '%s'\n", reader.c_str());
+    return 2;
+  }
+  const auto defects = dataset::check_for_reader(dir, r);
+  for (const auto& d : defects) std::printf("DEFECT %s: %s\n", d.where.c_str(), d.what.c_str());
+  std::printf("%zu defects for %s readers\n", defects.size(), reader.c_str());
+  return defects.empty() ? 0 : 1;
 }
 
 }  // namespace ldy::tools

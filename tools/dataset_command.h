@@ -27,9 +27,12 @@ int run_generate(const GenerateOptions& options);
 int run_merge(const std::string& out_dir, const std::vector<std::string>& shard_dirs, bool quiet);
 // Checks any VOC-layout dataset; prints each defect and the counts; 0 if clean.
 int run_validate(const std::string& dir);
-// Writes YOLO (labels/, classes.txt, data.yaml, split lists) or COCO
-// (instances_<split>.json) next to a VOC dataset, into out_dir.
-int run_convert(const std::string& dir, const std::string& format, const std::string& out_dir);
+// Exports a VOC dataset for YOLO readers (Ultralytics, Darknet) or COCO
+// readers into out_dir (docs/datasets.md); difficult objects are dropped from
+// YOLO labels unless keep_difficult.
+int run_convert(const std::string& dir, const std::string& format, const std::string& out_dir, bool keep_difficult);
+// Checks a folder against the rules of the readers of one format: voc, coco, yolo.
+int run_validate_for_reader(const std::string& dir, const std::string& reader);
 
 // "I/N" to (I, N); false if malformed or out of range.
 bool parse_shard(const std::string& text, int& index, int& count);

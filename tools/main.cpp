@@ -94,10 +94,14 @@ int main(int argc, char** argv) {
   merge_cmd->add_option("shards", merge_shards, "Shard folders")->required()->check(CLI::ExistingDirectory);
   merge_cmd->add_flag("--quiet", merge_quiet, "No summary line");
 
-  std::string validate_dir;
+  std::string validate_dir, validate_reader;
   CLI::App* validate_cmd = app.add_subcommand(
       "validate", "Check a Pascal VOC dataset (ours or another's); exits non-zero on any defect");
   validate_cmd->add_option("dir", validate_dir, "Dataset folder")->required()->check(CLI::ExistingDirectory);
+  validate_cmd->add_option("--for", validate_reader,
+                           "Check against the readers of a format instead: voc (a VOC folder), coco or yolo "
+                           "(an ldy convert output)")
+      ->check(CLI::IsMember({"voc", "coco", "yolo"}));
 
   std::string convert_dir, convert_format, convert_out;
   CLI::App* convert_cmd = app.add_subcommand("convert", "Export a VOC dataset as YOLO txt or COCO JSON");
@@ -105,7 +109,10 @@ int main(int argc, char** argv) {
   convert_cmd->add_option("--to", convert_format, "yolo or coco")
       ->required()
       ->check(CLI::IsMember({"yolo", "coco"}));
-  convert_cmd->add_option("--out", convert_out, "Output folder")->required();
+  convert_cmd->add_option("--out", convert_out, "Output folder (empty or absent)")->required();
+  bool convert_keep_difficult = false;
+  convert_cmd->add_flag("--keep-difficult", convert_keep_difficult,
+                        "YOLO: keep objects marked difficult (Darknet's and Ultralytics' VOC converters drop them)");
 
   // Training runs in ldy-train (see run_training_program); listed here for --help.
   for (const auto& command : ldy::tools::kTrainingCommands) app.add_subcommand(command.name, command.description);
@@ -185,8 +192,11 @@ int main(int argc, char** argv) {
     return ldy::tools::run_generate(generate);
   }
   if (merge_cmd->parsed()) return ldy::tools::run_merge(merge_out, merge_shards, merge_quiet);
-  if (validate_cmd->parsed()) return ldy::tools::run_validate(validate_dir);
-  if (convert_cmd->parsed()) return ldy::tools::run_convert(convert_dir, convert_format, convert_out);
+  if (validate_cmd->parsed())
+    return validate_reader.empty() ? ldy::tools::run_validate(validate_dir)
+                                   : ldy::tools::run_validate_for_reader(validate_dir, validate_reader);
+  if (convert_cmd->parsed())
+    return ldy::tools::run_convert(convert_dir, convert_format, convert_out, convert_keep_difficult);
   if (stress_cmd->parsed()) return ldy::tools::run_stress(stress);
   if (eval_cmd->parsed()) return ldy::tools::run_eval(eval);
   if (track_cmd->parsed()) return ldy::tools::run_track(track);

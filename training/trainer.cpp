@@ -16,6 +16,7 @@
 #include <torch/torch.h>
 
 #include "annotations/atomic_file.h"
+#include "annotations/seed_json.h"
 #include "tracker/network_input.h"
 #include "tracker/yolo_decode.h"
 #include "training/curriculum.h"
@@ -288,7 +289,7 @@ json run_identity(const TrainOptions& o) {
   return {{"data_dir", fs::absolute(o.data_dir).lexically_normal().string()},
           {"train_split", o.train_split},
           {"val_split", o.val_split},
-          {"seed", o.seed},
+          {"seed", annotations::seed_to_json(o.seed)},
           {"batch", o.batch},
           {"images", o.images},
           {"epoch_images", o.epoch_images},
@@ -353,6 +354,9 @@ TrainResult run_train(const TrainOptions& options_in) {
     if (!state.contains("identity") || !state.contains("network") || !state.contains("step"))
       throw std::runtime_error(state_path + ": missing field 'identity', 'network' or 'step'");
     const json identity = run_identity(options);
+    // A run written before seeds became strings holds its seed as a number.
+    if (state["identity"].contains("seed") && state["identity"]["seed"].is_number_unsigned())
+      state["identity"]["seed"] = annotations::seed_to_json(state["identity"]["seed"].get<uint64_t>());
     for (auto it = identity.begin(); it != identity.end(); ++it)
       if (state["identity"].value(it.key(), json()) != *it)
         throw std::runtime_error(state_path + ": field 'identity." + it.key() + "' is " +

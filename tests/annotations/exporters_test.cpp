@@ -18,7 +18,7 @@ TEST(Yolo, MatchesTheDarknetConversionAndRoundTrips) {
   voc.height = 500;
   voc.objects.push_back({"marker", "Unspecified", false, false, box});
   voc.objects.push_back({"marker", "Unspecified", false, false, VocBox{1, 1, 1000, 500}});
-  const auto parsed = parse_yolo_label(yolo_label_text(voc), "label.txt");
+  const auto parsed = parse_yolo_label(yolo_label_text(voc, false), "label.txt");
   ASSERT_EQ(parsed.size(), 2u);
   for (size_t i = 0; i < parsed.size(); ++i) {
     const VocBox back = voc_from_yolo(parsed[i], 1000, 500);
@@ -32,45 +32,93 @@ TEST(Yolo, MatchesTheDarknetConversionAndRoundTrips) {
   EXPECT_TRUE(parse_yolo_label("", "negative.txt").empty());
 }
 
-TEST(Coco, DocumentHasStandardFieldsAndOurExtrasApart) {
+DatasetImage image_with_marker(const std::string& id, const FrameRecord* record) {
   DatasetImage a;
-  a.id = "seq0000_00001";
-  a.voc.filename = "seq0000_00001.jpg";
+  a.id = id;
+  a.voc.filename = id + ".jpg";
   a.voc.width = 1280;
   a.voc.height = 720;
   a.voc.objects.push_back({"marker", "Unspecified", false, false, VocBox{601, 301, 660, 360}});
+  a.record = record;
+  return a;
+}
+
+TEST(Yolo, DifficultObjectsAreDroppedAsTheReadersConvertersDoUnlessKept) {
+  VocAnnotation voc;
+  voc.width = 1000;
+  voc.height = 500;
+  voc.objects.push_back({"marker", "Unspecified", false, true, VocBox{101, 51, 105, 55}});
+  voc.objects.push_back({"marker", "Unspecified", false, false, VocBox{201, 51, 300, 150}});
+  const auto kept = parse_yolo_label(yolo_label_text(voc, true), "kept.txt");
+  const auto dropped = parse_yolo_label(yolo_label_text(voc, false), "dropped.txt");
+  ASSERT_EQ(kept.size(), 2u);
+  ASSERT_EQ(dropped.size(), 1u);
+  EXPECT_DOUBLE_EQ(dropped[0].cx, kept[1].cx);
+}
+
+TEST(Coco, DocumentHasStandardFieldsExactBoxesAndOurExtrasApart) {
   FrameRecord r;
   r.image = "JPEGImages/seq0000_00001.jpg";
   r.center_px = std::array<double, 2>{630.0, 330.0};
   r.direction_deg = 12.0;
+  r.bbox_px = std::array<double, 4>{600.12, 299.87, 659.49, 359.25};  // continuous, pixel centres
   r.visible_fraction = 1.0;
-  a.record = &r;
+  DatasetImage a = image_with_marker("seq0000_00001", &r);
   DatasetImage negative;
   negative.id = "seq0000_00002";
   negative.voc.filename = "seq0000_00002.jpg";
   negative.voc.width = 1280;
   negative.voc.height = 720;
-  const nlohmann::json doc = coco_document({&a, &negative});
+  DatasetImage b = image_with_marker("seq0000_00003", &r);
+  std::vector<DatasetImage*> all = {&a, &negative, &b};
+  assign_coco_ids(all);
+  // A split file with the second and third image keeps their ids.
+  const nlohmann::json doc = coco_document({&negative, &b});
   ASSERT_EQ(doc["images"].size(), 2u);
+  EXPECT_EQ(doc["images"][0]["id"], 2);
+  EXPECT_EQ(doc["images"][1]["id"], 3);
   ASSERT_EQ(doc["annotations"].size(), 1u);
   const auto& ann = doc["annotations"][0];
-  EXPECT_EQ(ann["image_id"], 1);
+  EXPECT_EQ(ann["id"], 2);  // the first image's object took id 1
+  EXPECT_EQ(ann["image_id"], 3);
   EXPECT_EQ(ann["category_id"], 1);
   EXPECT_EQ(ann["iscrowd"], 0);
-  // xywh from VOC's 1-based inclusive box: x = xmin - 1, w = xmax - xmin + 1.
-  EXPECT_EQ(ann["bbox"], nlohmann::json({600.0, 300.0, 60.0, 60.0}));
-  EXPECT_DOUBLE_EQ(ann["area"].get<double>(), 3600.0);
-  EXPECT_EQ(ann["ldy"]["direction_deg"], 12.0);
-  EXPECT_EQ(doc["categories"][0]["name"], "marker");
-  // Round trip: the VOC box comes back from the COCO box.
+  // The exact box, moved from pixel centres to COCO's corner origin, not rounded.
   const auto bbox = ann["bbox"].get<std::array<double, 4>>();
-  EXPECT_EQ(int(bbox[0]) + 1, 601);
-  EXPECT_EQ(int(bbox[0] + bbox[2]), 660);
+  EXPECT_DOUBLE_EQ(bbox[0], 600.62);
+  EXPECT_DOUBLE_EQ(bbox[1], 300.37);
+  EXPECT_DOUBLE_EQ(bbox[2], 659.49 - 600.12);
+  EXPECT_DOUBLE_EQ(bbox[3], 359.25 - 299.87);
+  EXPECT_DOUBLE_EQ(ann["area"].get<double>(), bbox[2] * bbox[3]);
+  const auto polygon = ann["segmentation"][0].get<std::vector<double>>();
+  ASSERT_EQ(polygon.size(), 8u);
+  EXPECT_DOUBLE_EQ(polygon[0], bbox[0]);
+  EXPECT_DOUBLE_EQ(polygon[4], bbox[0] + bbox[2]);
+  EXPECT_DOUBLE_EQ(polygon[5], bbox[1] + bbox[3]);
+  EXPECT_EQ(ann["ldy"]["direction_deg"], 12.0);
+  EXPECT_EQ(ann["ldy"]["exact_box"], true);
+  EXPECT_EQ(doc["categories"][0]["name"], "marker");
   // Standard keys only at the top of each annotation, besides "ldy".
   for (const auto& [key, value] : ann.items())
-    EXPECT_TRUE(key == "id" || key == "image_id" || key == "category_id" || key == "bbox" ||
-                key == "area" || key == "iscrowd" || key == "ldy")
+    EXPECT_TRUE(key == "id" || key == "image_id" || key == "category_id" || key == "bbox" || key == "area" ||
+                key == "segmentation" || key == "iscrowd" || key == "ldy")
         << key;
+}
+
+TEST(Coco, ForeignDatasetBoxesComeFromVocAsDetectronConvertsThem) {
+  DatasetImage a = image_with_marker("img1", nullptr);
+  std::vector<DatasetImage*> all = {&a};
+  assign_coco_ids(all);
+  const nlohmann::json doc = coco_document({&a});
+  // xywh from VOC's 1-based inclusive box: x = xmin - 1, w = xmax - xmin + 1.
+  EXPECT_EQ(doc["annotations"][0]["bbox"], nlohmann::json({600.0, 300.0, 60.0, 60.0}));
+  EXPECT_DOUBLE_EQ(doc["annotations"][0]["area"].get<double>(), 3600.0);
+  EXPECT_EQ(doc["annotations"][0]["ldy"]["exact_box"], false);
+}
+
+TEST(Coco, AnImageWithoutIdsIsALogicError) {
+  DatasetImage a = image_with_marker("img1", nullptr);
+  EXPECT_THROW(coco_document({&a}), std::logic_error);
 }
 
 }  // namespace

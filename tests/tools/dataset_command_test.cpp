@@ -242,17 +242,35 @@ TEST_F(Validate, BrokenXmlAndSequenceLeak) {
   EXPECT_EQ(run_validate(leak.string()), 1);
 }
 
-TEST_F(Validate, ConvertsToYoloAndCoco) {
+TEST_F(Validate, ConvertsToYoloAndCocoAndRefusesAnUnknownFormat) {
   const fs::path yolo = fresh("yolo");
-  ASSERT_EQ(run_convert(clean_.string(), "yolo", yolo.string()), 0);
-  EXPECT_EQ(slurp(yolo / "classes.txt"), "marker\n");
+  ASSERT_EQ(run_convert(clean_.string(), "yolo", yolo.string(), false), 0);
+  EXPECT_EQ(slurp(yolo / "obj.names"), "marker\n");
   EXPECT_TRUE(fs::exists(yolo / "data.yaml"));
-  EXPECT_TRUE(fs::exists(yolo / "labels" / (first_id(clean_) + ".txt")));
   const fs::path coco = fresh("coco");
-  ASSERT_EQ(run_convert(clean_.string(), "coco", coco.string()), 0);
-  const auto doc = nlohmann::json::parse(slurp(coco / "instances_all.json"));
+  ASSERT_EQ(run_convert(clean_.string(), "coco", coco.string(), false), 0);
+  const auto doc = nlohmann::json::parse(slurp(coco / "annotations" / "instances_all.json"));
   EXPECT_EQ(doc["images"].size(), 6u);
-  EXPECT_EQ(run_convert(clean_.string(), "darknet", fresh("bad_format").string()), 1);
+  const fs::path bad = fresh("bad_format");
+  EXPECT_EQ(run_convert(clean_.string(), "darknet", bad.string(), false), 1);
+  EXPECT_FALSE(fs::exists(bad));
+}
+
+TEST_F(Validate, ListsTrainvalAndPerClassListsAsVoc) {
+  const auto train = lines(clean_ / "ImageSets/Main/train.txt");
+  const auto val = lines(clean_ / "ImageSets/Main/val.txt");
+  std::vector<std::string> expected = train;
+  expected.insert(expected.end(), val.begin(), val.end());
+  EXPECT_EQ(lines(clean_ / "ImageSets/Main/trainval.txt"), expected);
+  const auto per_class = lines(clean_ / "ImageSets/Main/marker_trainval.txt");
+  ASSERT_EQ(per_class.size(), expected.size());
+  for (size_t i = 0; i < per_class.size(); ++i) {
+    const std::string id = expected[i];
+    const auto voc = annotations::read_voc((clean_ / "Annotations" / (id + ".xml")).string());
+    const std::string flag = voc.objects.empty() ? "-1" : voc.objects[0].difficult ? " 0" : " 1";
+    EXPECT_EQ(per_class[i], id + " " + flag);
+    EXPECT_EQ(voc.folder, "ds_tiny");  // named after the scene file, as VOC names VOC2007
+  }
 }
 
 }  // namespace
