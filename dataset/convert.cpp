@@ -88,9 +88,11 @@ void write_coco(VocDataset& d, const fs::path& out) {
   };
   write("all", {ordered.begin(), ordered.end()});
   std::vector<const annotations::DatasetImage*> trainval;
-  for (const auto& [name, ids] : d.splits) {
+  for (const std::string name : {"train", "val", "test"}) {  // every split file, empty ones too
     std::vector<const annotations::DatasetImage*> list;
-    for (const auto& id : ids) list.push_back(&d.images.at(id));
+    const auto it = d.splits.find(name);
+    if (it != d.splits.end())
+      for (const auto& id : it->second) list.push_back(&d.images.at(id));
     write(name, list);
     if (name == "train" || name == "val") trainval.insert(trainval.end(), list.begin(), list.end());
   }

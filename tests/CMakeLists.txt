@@ -19,6 +19,15 @@ endfunction()
 
 ldy_test(test_annotations annotations/frame_record_test.cpp annotations/voc_test.cpp
          annotations/exporters_test.cpp)
+# The real readers of each format run in Debian's python3 (python3-torchvision),
+# not in whatever python3 comes first on PATH.
+find_program(LDY_SYSTEM_PYTHON3 python3 PATHS /usr/bin NO_DEFAULT_PATH)
+if(NOT LDY_SYSTEM_PYTHON3)
+  find_program(LDY_SYSTEM_PYTHON3 python3 REQUIRED)
+endif()
+ldy_test(test_dataset dataset/formats_test.cpp)
+target_link_libraries(test_dataset PRIVATE ldy_dataset)
+target_compile_definitions(test_dataset PRIVATE LDY_SYSTEM_PYTHON3="${LDY_SYSTEM_PYTHON3}")
 ldy_test(test_render
   render/camera_test.cpp
   render/marker_pattern_test.cpp
