@@ -18,6 +18,28 @@ packages=(
   libbenchmark-dev                                               # bench/ (optional: skipped without it)
   python3 python3-torchvision                                    # tests: the real VOC/COCO readers
 )
+# onnxruntime, the ONNX reader the tests check the exported model with, is no
+# Debian package: it comes from the npm registry (onnxruntime-node, CPU build
+# inside the package; --ignore-scripts skips its optional GPU download) into
+# .deps/onnxruntime. Node and npm come from Debian when missing.
+onnxruntime_version=1.30.0
+onnxruntime_dir="$(cd "$(dirname "$0")/.." && pwd)/.deps/onnxruntime"
+command -v node >/dev/null 2>&1 || packages+=(nodejs)
+command -v npm >/dev/null 2>&1 || packages+=(npm)
+
+install_onnxruntime() {
+  if [ -f "$onnxruntime_dir/node_modules/onnxruntime-node/package.json" ] &&
+     grep -q "\"version\": \"$onnxruntime_version\"" "$onnxruntime_dir/node_modules/onnxruntime-node/package.json"; then
+    return 0
+  fi
+  echo "install-deps: onnxruntime-node $onnxruntime_version from the npm registry into .deps/onnxruntime"
+  mkdir -p "$onnxruntime_dir"
+  if ! npm install --prefix "$onnxruntime_dir" --no-audit --no-fund --ignore-scripts \
+       "onnxruntime-node@$onnxruntime_version" >"$onnxruntime_dir/npm.log" 2>&1; then
+    echo "install-deps: warning: npm could not install onnxruntime-node (see .deps/onnxruntime/npm.log);" \
+         "the onnxruntime test will report itself skipped" >&2
+  fi
+}
 
 missing=()
 for p in "${packages[@]}"; do
@@ -28,11 +50,11 @@ done
 
 if [ ${#missing[@]} -eq 0 ]; then
   echo "install-deps: all ${#packages[@]} packages present"
-  exit 0
+else
+  echo "install-deps: installing ${missing[*]}"
+  SUDO=""
+  if [ "$(id -u)" -ne 0 ]; then SUDO="sudo"; fi
+  $SUDO apt-get update -qq
+  DEBIAN_FRONTEND=noninteractive $SUDO apt-get install -y -qq --no-install-recommends "${missing[@]}"
 fi
-
-echo "install-deps: installing ${missing[*]}"
-SUDO=""
-if [ "$(id -u)" -ne 0 ]; then SUDO="sudo"; fi
-$SUDO apt-get update -qq
-DEBIAN_FRONTEND=noninteractive $SUDO apt-get install -y -qq --no-install-recommends "${missing[@]}"
+install_onnxruntime

@@ -136,6 +136,12 @@ int main(int argc, char** argv) {
                       "Run the full 320x320 network on every frame (no crops around the prediction)");
   track_cmd->add_option("--fps", track.fps, "Frame rate of an image folder")->capture_default_str();
   track_cmd->add_option("--threads", track.threads, "OpenCV DNN threads")->capture_default_str();
+  track_cmd->add_flag("--realtime", track.realtime,
+                      "Frames arrive on their time stamps; the tracker takes the newest when free and records the "
+                      "others as skipped (each a miss)");
+  track_cmd->add_option("--slowdown", track.slowdown,
+                        "--realtime: multiply the tracker's measured time per frame (a slower computer)")
+      ->capture_default_str();
   track_cmd->add_flag("--quiet", track.quiet, "No summary");
 
   ldy::tools::EvalOptions eval;

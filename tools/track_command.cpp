@@ -4,6 +4,7 @@
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
+#include <limits>
 #include <memory>
 
 #include <nlohmann/json.hpp>
@@ -18,6 +19,7 @@
 #include "tracker/frame_source.h"
 #include "tracker/marker_tracker.h"
 #include "tracker/overlay.h"
+#include "tracker/realtime_clock.h"
 
 namespace ldy::tools {
 
@@ -130,6 +132,8 @@ int run_track(const TrackOptions& options, tracker::TrackSummary* summary_out) {
     }
     tracker_options.full_frame_every_frame = options.full_frame;
     if (options.threads < 1) throw std::invalid_argument("--threads must be at least 1");
+    if (!(options.slowdown > 0.0 && options.slowdown <= 1000.0))
+      throw std::invalid_argument("--slowdown must be in (0, 1000]");
     cv::setNumThreads(options.threads);
     auto source = tracker::open_frame_source(options.input, options.fps);
     std::unique_ptr<tracker::Detector> detector;
@@ -190,12 +194,28 @@ int run_track(const TrackOptions& options, tracker::TrackSummary* summary_out) {
 
     std::string lines;
     tracker::TrackSummary summary;
-    tracker::Frame frame;
-    double read_ms = 0.0;
-    auto read_start = std::chrono::steady_clock::now();
-    while (source->next(frame)) {
-      read_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - read_start).count();
-      const tracker::TrackResult r = step(frame);
+    tracker::RealtimeClock clock;
+    auto read = [&](tracker::Frame& f, double& ms) {
+      const auto start = std::chrono::steady_clock::now();
+      const bool ok = source->next(f);
+      ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
+      return ok;
+    };
+    // One frame of look-ahead: real time needs the next frame's arrival.
+    tracker::Frame frame, next;
+    double read_ms = 0.0, next_read_ms = 0.0;
+    bool have = read(frame, read_ms);
+    while (have) {
+      const bool have_next = read(next, next_read_ms);
+      const bool last_of_stream = !have_next || next.starts_sequence;
+      if (frame.starts_sequence) clock.restart();
+      const double next_arrival = last_of_stream ? std::numeric_limits<double>::infinity() : next.time_s;
+      const bool skip = options.realtime && !clock.takes(frame.time_s, next_arrival);
+      tracker::TrackResult r;
+      if (!skip) {
+        r = step(frame);
+        clock.processed(frame.time_s, options.slowdown * r.times.total_ms / 1000.0);
+      }
       json line = {{"image", frame.image},
                    {"frame", frame.frame},
                    {"time_s", frame.time_s},
@@ -204,7 +224,7 @@ int run_track(const TrackOptions& options, tracker::TrackSummary* summary_out) {
                    {"direction_confidence", r.direction_confidence},
                    {"bbox_px", optional_json(r.bbox_px)},
                    {"confidence", r.confidence},
-                   {"state", tracker::to_string(r.state)},
+                   {"state", skip ? std::string("skipped") : tracker::to_string(r.state)},
                    {"method", options.method + (options.full_frame && marker_tracker ? "-full" : "")},
                    {"full_frame", r.used_full_frame},
                    {"refined", r.refined},
@@ -221,18 +241,25 @@ int run_track(const TrackOptions& options, tracker::TrackSummary* summary_out) {
         tracker::accumulate(summary, *frame.truth, r.center_px, r.direction_deg, r.bbox_px, r.times.total_ms);
       else
         summary.frames++, summary.total_ms += r.times.total_ms;
+      summary.skipped += skip ? 1 : 0;
       if (overlay) {
         cv::Mat drawn = frame.bgr.clone();
         tracker::draw_overlay(drawn, r);
         overlay->write(drawn, frame.image);
       }
-      read_start = std::chrono::steady_clock::now();
+      if (!have_next) break;
+      std::swap(frame, next);
+      read_ms = next_read_ms;
     }
     if (overlay) overlay->finish();
     annotations::write_text_atomically(options.out, lines);
     if (!options.quiet) {
       std::printf("ldy track: %d frames of %s, %.1f frames/s (tracker only, %s)\n", summary.frames,
                   source->description().c_str(), summary.fps(), options.method.c_str());
+      if (options.realtime)
+        std::printf("ldy track: real time (slowdown %g): %d of %d frames skipped (%.1f %%), each counted a miss\n",
+                    options.slowdown, summary.skipped, summary.frames,
+                    summary.frames ? 100.0 * summary.skipped / summary.frames : 0.0);
       if (source->has_truth()) std::printf("ldy track: %s\n", truth_summary_text(summary).c_str());
     }
     if (summary_out) *summary_out = summary;

@@ -19,6 +19,11 @@ struct TrackOptions {
   double fps = 30.0;            // frame rate of an image folder
   int tag_id = 0;               // apriltag and aruco: the tag to find
   int threads = 2;
+  // Real time (tracker/realtime_clock.h): frames arrive on their time stamps
+  // and the tracker skips those it has no time for; `slowdown` multiplies its
+  // measured time per frame (a computer that many times slower).
+  bool realtime = false;
+  double slowdown = 1.0;
   bool quiet = false;
 };
 

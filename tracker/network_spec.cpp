@@ -77,6 +77,17 @@ std::vector<std::pair<std::string, std::string>> NetworkSpec::to_metadata() cons
   };
 }
 
+std::vector<std::pair<std::string, std::string>> NetworkSpec::io_metadata() const {
+  return {
+      {"ldy.input_layout", "NCHW float32; H and W any multiple of 32"},
+      {"ldy.input_channels", gray_input ? "gray: the mean of R, G and B, the same in all three channels"
+                                        : "R, G, B"},
+      {"ldy.input_scale", "x = pixel / 255 (pixels 0..255, x in [0, 1]); no mean subtracted"},
+      {"ldy.output_layout", "N x " + std::to_string(output_channels()) + " x H/16 x W/16: per anchor tx, ty, tw, th, "
+                            "objectness logit, then " + std::to_string(classes) + " class logit(s) (YOLO v2)"},
+  };
+}
+
 NetworkSpec NetworkSpec::from_metadata(const std::vector<std::pair<std::string, std::string>>& metadata,
                                        const std::string& source) {
   std::map<std::string, std::string> values(metadata.begin(), metadata.end());

@@ -60,6 +60,9 @@ struct NetworkSpec {
 
   // Key/value form, kept in the ONNX file's metadata and in checkpoints.
   std::vector<std::pair<std::string, std::string>> to_metadata() const;
+  // How the exported file's input and output are laid out and scaled
+  // (network_input.h), for readers other than ldy: ldy.input_*, ldy.output_*.
+  std::vector<std::pair<std::string, std::string>> io_metadata() const;
   // Throws std::runtime_error naming `source` and the key.
   static NetworkSpec from_metadata(const std::vector<std::pair<std::string, std::string>>& metadata,
                                    const std::string& source);

@@ -16,6 +16,7 @@ struct TrackSummary {
   int marker_frames = 0;       // frames whose marker is visible (a ground-truth box)
   int found = 0;               // of those, output box with IoU >= 0.5
   int false_outputs = 0;       // an output box on a frame without a visible marker
+  int skipped = 0;             // real-time mode: frames the tracker had no time for (each a miss)
   std::vector<double> center_errors_px;     // frames with both centres, visible marker
   std::vector<double> direction_errors_deg; // frames with both directions
   int direction_asked = 0;     // frames with a ground-truth direction and an output centre
@@ -29,7 +30,8 @@ struct TrackSummary {
   double direction_known_share() const {
     return direction_asked ? static_cast<double>(direction_errors_deg.size()) / direction_asked : 0.0;
   }
-  double fps() const { return total_ms > 0 ? 1000.0 * frames / total_ms : 0.0; }
+  // Frames the tracker processed per second of its own time.
+  double fps() const { return total_ms > 0 ? 1000.0 * (frames - skipped) / total_ms : 0.0; }
 };
 
 double wrapped_angle_difference_deg(double a, double b);

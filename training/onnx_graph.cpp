@@ -62,11 +62,23 @@ void set_float(onnx::NodeProto* n, const std::string& name, float value) {
   a->set_f(value);
 }
 
-void set_shape(onnx::ValueInfoProto* v, const std::string& name, const std::vector<int64_t>& dims) {
+// A dimension is a number, or a name for one the file leaves open.
+struct Dim {
+  Dim(int64_t v) : value(v) {}  // NOLINT: numbers and names mix in one list
+  Dim(const char* n) : name(n) {}  // NOLINT
+  int64_t value = 0;
+  std::string name;
+};
+
+void set_shape(onnx::ValueInfoProto* v, const std::string& name, const std::vector<Dim>& dims) {
   v->set_name(name);
   auto* tensor = v->mutable_type()->mutable_tensor_type();
   tensor->set_elem_type(onnx::TensorProto::FLOAT);
-  for (int64_t d : dims) tensor->mutable_shape()->add_dim()->set_dim_value(d);
+  for (const Dim& d : dims) {
+    auto* dim = tensor->mutable_shape()->add_dim();
+    if (d.name.empty()) dim->set_dim_value(d.value);
+    else dim->set_dim_param(d.name);
+  }
 }
 
 }  // namespace
@@ -84,7 +96,10 @@ OnnxGraphBuilder::OnnxGraphBuilder(int input_size, int opset) : impl_(std::make_
   op->set_version(opset);
   impl_->graph = impl_->model.mutable_graph();
   impl_->graph->set_name("lightDenseYOLO");
-  set_shape(impl_->graph->add_input(), input_name(), {1, 3, input_size, input_size});
+  // Batch, height and width are symbolic: the network is fully convolutional
+  // and the tracker feeds it crops of several sizes (onnxruntime refuses
+  // any size but a fixed one).
+  set_shape(impl_->graph->add_input(), input_name(), {"batch", 3, "height", "width"});
 }
 
 OnnxGraphBuilder::~OnnxGraphBuilder() = default;
@@ -159,8 +174,7 @@ std::string OnnxGraphBuilder::space_to_depth(const std::string& name, const std:
 
 void OnnxGraphBuilder::write(const std::string& path, const std::string& output, int output_channels,
                              const std::vector<std::pair<std::string, std::string>>& metadata) {
-  const int64_t grid = impl_->input_size / 16;
-  set_shape(impl_->graph->add_output(), output, {1, output_channels, grid, grid});
+  set_shape(impl_->graph->add_output(), output, {"batch", output_channels, "grid_height", "grid_width"});
   for (const auto& [key, value] : metadata) {
     auto* entry = impl_->model.add_metadata_props();
     entry->set_key(key);

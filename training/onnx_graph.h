@@ -15,7 +15,8 @@ namespace ldy::training {
 
 class OnnxGraphBuilder {
  public:
-  // The input is 1 x 3 x input_size x input_size, float, named `input`.
+  // The input is batch x 3 x height x width (all three symbolic), float,
+  // named `input`; input_size (a multiple of 32) is checked, not recorded.
   OnnxGraphBuilder(int input_size, int opset);
   ~OnnxGraphBuilder();
 

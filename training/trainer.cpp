@@ -526,6 +526,7 @@ void run_export(const ExportOptions& options) {
   OnnxGraphBuilder graph(options.input_size, options.opset);
   const std::string output = model->export_to(graph);
   auto metadata = spec.to_metadata();
+  for (const auto& entry : spec.io_metadata()) metadata.push_back(entry);
   metadata.emplace_back("ldy.trained_images", std::to_string(state.value("images_seen", 0LL)));
   graph.write(options.out_path, output, spec.output_channels(), metadata);
 }
