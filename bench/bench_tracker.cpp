@@ -11,15 +11,20 @@
 //   per second, with crops
 //   around the Kalman prediction (0) or the full network on every frame (1).
 //   Uses the shipped model; skipped when models/lightdenseyolo.onnx is absent.
+// BM_RingProposals: the acquisition's native-resolution proposal stage on the
+//   descent's first frame (1280 x 720, 50 m): ms per frame.
 #include <filesystem>
 
 #include <benchmark/benchmark.h>
 #include <opencv2/core/utility.hpp>
+#include <opencv2/imgcodecs.hpp>
+#include <opencv2/imgproc.hpp>
 #include <torch/torch.h>
 
 #include "tools/render_command.h"
 #include "tools/track_command.h"
 #include "tracker/detector.h"
+#include "tracker/ring_proposals.h"
 #include "training/lightdenseyolo.h"
 #include "training/onnx_graph.h"
 #include "training/yolo_loss.h"
@@ -109,6 +114,18 @@ void BM_Track(benchmark::State& state) {
   state.counters["frames_per_s"] = benchmark::Counter(frames, benchmark::Counter::kIsIterationInvariantRate);
 }
 BENCHMARK(BM_Track)->ArgName("full_frame")->Arg(0)->Arg(1)->Unit(benchmark::kSecond)->UseRealTime()->Iterations(1);
+
+void BM_RingProposals(benchmark::State& state) {
+  descent_video();
+  const cv::Mat bgr = cv::imread((fs::temp_directory_path() / "ldy_bench_descent" / "frames" / "frame_00000.jpg").string());
+  cv::Mat gray;
+  cv::transform(bgr, gray, cv::Matx13f(1.0f / 3, 1.0f / 3, 1.0f / 3));
+  cv::setNumThreads(2);
+  size_t n = 0;
+  for (auto _ : state) n += tracker::ring_proposals(gray).size();
+  benchmark::DoNotOptimize(n);
+}
+BENCHMARK(BM_RingProposals)->Unit(benchmark::kMillisecond)->UseRealTime();
 
 }  // namespace
 

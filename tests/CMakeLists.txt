@@ -52,7 +52,9 @@ set_source_files_properties(render/image_measure.cpp PROPERTIES COMPILE_OPTIONS 
 ldy_test(test_training SERIAL training/onnx_export_test.cpp training/training_test.cpp)
 target_link_libraries(test_training PRIVATE ldy_training)
 ldy_test(test_tracker tracker/profile_checker_test.cpp tracker/kalman_test.cpp tracker/inputs_test.cpp
-         tracker/sequence_test.cpp tracker/fiducial_test.cpp tracker/shipped_model_test.cpp render/image_measure.cpp)
+         tracker/sequence_test.cpp tracker/fiducial_test.cpp tracker/shipped_model_test.cpp tracker/ring_proposals_test.cpp
+         tracker/baseline_trackers_test.cpp
+         render/image_measure.cpp)
 target_link_libraries(test_tracker PRIVATE ldy_tracker)
 ldy_test(test_evaluation evaluation/metrics_test.cpp)
 target_link_libraries(test_evaluation PRIVATE ldy_evaluation)

@@ -170,16 +170,22 @@ int run_stress(const StressOptions& options) {
         if (!truth.empty() && truth.front().sun_elevation_deg) sun_elevation[p.value] = *truth.front().sun_elevation_deg;
         for (const std::string& method : options.methods) {
           if (!method_runs_on(method, p.marker)) continue;
-          TrackOptions track;
-          track.model = options.model;
-          track.input = render.out_dir;
-          track.out = (dir / (method + ".jsonl")).string();
-          track.method = method;
-          track.quiet = true;
-          if (run_track(track) != 0) throw std::runtime_error("ldy track --method " + method + " failed on " + render.out_dir);
-          const auto m = evaluation::evaluate(method, truth, evaluation::read_predictions(track.out), false, track.out);
-          const auto& all = m.groups.at("all");
-          results[method][p.value] = {all.recall(4), evaluation::mean_of(all.center_errors_px)};
+          for (const bool realtime : {false, true}) {
+            if (realtime && !options.realtime) continue;
+            const std::string name = method + (realtime ? "-rt" : "");
+            TrackOptions track;
+            track.model = options.model;
+            track.input = render.out_dir;
+            track.out = (dir / (name + ".jsonl")).string();
+            track.method = method;
+            track.realtime = realtime;
+            track.quiet = true;
+            if (run_track(track) != 0)
+              throw std::runtime_error("ldy track --method " + method + " failed on " + render.out_dir);
+            const auto m = evaluation::evaluate(name, truth, evaluation::read_predictions(track.out), false, track.out);
+            const auto& all = m.groups.at("all");
+            results[name][p.value] = {all.recall(4), evaluation::mean_of(all.center_errors_px)};
+          }
         }
         if (!options.quiet) std::printf("ldy stress: %s %s done\n", sweep.name.c_str(), p.label.c_str());
       }

@@ -19,6 +19,7 @@ struct StressOptions {
   int frames = 13;          // frames per sweep point (a 0.4 s stretch of descent at 30 fps)
   unsigned seed = 1;
   bool quick = false;       // two points per sweep (tests)
+  bool realtime = false;    // also run each method in real time (ldy track --realtime), reported as <method>-rt
   bool quiet = false;
 };
 

@@ -8,6 +8,7 @@ add_library(ldy_tracker
   kalman.cpp
   frame_source.cpp
   marker_tracker.cpp
+  ring_proposals.cpp
   overlay.cpp
   track_metrics.cpp
   baseline_trackers.cpp

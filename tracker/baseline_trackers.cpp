@@ -122,9 +122,19 @@ std::unique_ptr<BoxTracker> make_box_tracker(const std::string& name) {
   if (name == "kcf") return std::make_unique<ModernTracker>([] { return cv::TrackerKCF::create(); });
   if (name == "csrt") return std::make_unique<ModernTracker>([] { return cv::TrackerCSRT::create(); });
   if (name == "mil") return std::make_unique<ModernTracker>([] { return cv::TrackerMIL::create(); });
+  // TLD as OpenCV 4.6 ships it: its Params have no fields, so its median-flow
+  // step keeps the defaults that fail on smooth 1280 x 720 ground (below).
   if (name == "tld") return std::make_unique<LegacyTracker>([] { return cv::legacy::TrackerTLD::create(); });
   if (name == "medianflow")
-    return std::make_unique<LegacyTracker>([] { return cv::legacy::TrackerMedianFlow::create(); });
+    return std::make_unique<LegacyTracker>([] {
+      // OpenCV's defaults (a 3 x 3 Lucas-Kanade window over 6 pyramid levels)
+      // lose every point on smooth ground in a 1280 x 720 frame on the first
+      // update; an 11 x 11 window over 4 levels follows it.
+      cv::legacy::TrackerMedianFlow::Params params;
+      params.winSize = cv::Size(11, 11);
+      params.maxLevel = 3;
+      return cv::legacy::TrackerMedianFlow::create(params);
+    });
   if (name == "atm") return std::make_unique<AdaptiveTemplateMatcher>();
   throw std::invalid_argument("unknown box tracker '" + name + "'");
 }

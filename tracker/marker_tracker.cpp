@@ -8,6 +8,7 @@
 #include <opencv2/core.hpp>
 
 #include "tracker/profile_checker.h"
+#include "tracker/ring_proposals.h"
 
 namespace ldy::tracker {
 
@@ -44,6 +45,8 @@ void MarkerTracker::reset() {
   kalman_.reset();
   last_time_s_.reset();
   predicted_frames_ = 0;
+  proposal_misses_ = 0;
+  rejected_.clear();
 }
 
 TrackResult MarkerTracker::process(const cv::Mat& bgr, double time_s) {
@@ -101,21 +104,17 @@ TrackResult MarkerTracker::process(const cv::Mat& bgr, double time_s) {
       break;
     }
   } else {
-    // Acquire: the full frame's best candidates, each verified on a crop.
-    const std::vector<ImageDetection> candidates =
-        detector_.detect(bgr, window, input_size, options_.candidate_confidence);
-    // A decoy (the rings without the wedge) can look as confident as the
-    // marker: where a box is large enough to show it, the direction wedge
+    // Acquire. A candidate is verified on a crop at native resolution: the
+    // verified box must be the candidate, not a neighbour in its crop, and a
+    // decoy (the rings without the wedge) can look as confident as the
+    // marker, so where a box is large enough to show it, the direction wedge
     // found by Profile Checker v2 outranks any confidence.
     double best = -1.0;
-    for (int k = 0; k < std::min<int>(options_.acquire_candidates, static_cast<int>(candidates.size())); ++k) {
-      const ImageDetection& c = candidates[k];
-      const double size = 0.5 * ((c.bbox_px[2] - c.bbox_px[0]) + (c.bbox_px[3] - c.bbox_px[1]));
-      const cv::Rect crop = square_around(centre_of(c), options_.crop_factor * size);
-      for (const ImageDetection& v : detector_.detect(bgr, crop, options_.crop_size)) {
-        // The verified box must be the candidate, not a neighbour in its crop.
-        if ((centre_of(v) - centre_of(c)).norm() > std::max(8.0, size)) continue;
-        if (v.confidence < options_.acquire_confidence) break;
+    auto verify = [&](const Eigen::Vector2d& centre, double size, int crop_input) {
+      const cv::Rect crop = square_around(centre, options_.crop_factor * size);
+      for (const ImageDetection& v : detector_.detect(bgr, crop, crop_input)) {
+        if ((centre_of(v) - centre).norm() > std::max(8.0, size)) continue;
+        if (v.confidence < options_.acquire_confidence) return false;
         double score = v.confidence;
         const auto& b = v.bbox_px;
         if (b[2] - b[0] >= options_.wedge_check_px && b[3] - b[1] >= options_.wedge_check_px) {
@@ -125,9 +124,48 @@ TrackResult MarkerTracker::process(const cv::Mat& bgr, double time_s) {
           if (profile_checker_v2(gray_mean(bgr, region), b).direction_deg) score += 1.0;
         }
         if (score > best) best = score, chosen_detection = v;
-        break;
+        return true;
       }
+      return false;
+    };
+    const bool use_proposals = options_.native_proposals &&
+                               (options_.full_frame_after <= 0 || proposal_misses_ < options_.full_frame_after);
+    if (use_proposals) {
+      // The best few ring proposals of the native frame not rejected lately.
+      result.used_full_frame = false;
+      rejected_.erase(std::remove_if(rejected_.begin(), rejected_.end(),
+                                     [&](const Rejected& r) {
+                                       return frame_index_ - r.frame > options_.rejected_memory_frames;
+                                     }),
+                      rejected_.end());
+      const cv::Mat gray = gray_mean(bgr, cv::Rect(0, 0, bgr.cols, bgr.rows));
+      int verified = 0;
+      for (const RingProposal& p : ring_proposals(gray)) {
+        const Eigen::Vector2d centre(p.center_px[0], p.center_px[1]);
+        const bool seen = std::any_of(rejected_.begin(), rejected_.end(), [&](const Rejected& r) {
+          return (r.centre - centre).norm() < std::max(3.0, 0.5 * std::max(r.width_px, p.width_px));
+        });
+        if (seen) continue;
+        const double side = std::max<double>(options_.min_crop_px, options_.crop_factor * p.width_px);
+        const int input = side <= 1.34 * options_.verify_input_size ? options_.verify_input_size : options_.crop_size;
+        if (!verify(centre, std::max(p.width_px, side / options_.crop_factor), input))
+          rejected_.push_back({centre, p.width_px, frame_index_});
+        if (++verified >= options_.proposals_verified_per_frame) break;
+      }
+      proposal_misses_ = chosen_detection ? 0 : proposal_misses_ + 1;
+    } else {
+      // The paper's full frame, squashed to 320 x 320: its best candidates,
+      // however weak, each verified on a crop.
+      const std::vector<ImageDetection> candidates =
+          detector_.detect(bgr, window, input_size, options_.candidate_confidence);
+      for (int k = 0; k < std::min<int>(options_.acquire_candidates, static_cast<int>(candidates.size())); ++k) {
+        const ImageDetection& c = candidates[k];
+        const double size = 0.5 * ((c.bbox_px[2] - c.bbox_px[0]) + (c.bbox_px[3] - c.bbox_px[1]));
+        verify(centre_of(c), size, options_.crop_size);
+      }
+      proposal_misses_ = 0;
     }
+    if (chosen_detection) rejected_.clear();
   }
   result.times.detect_ms = ms_since(t);
   const ImageDetection* chosen = chosen_detection ? &*chosen_detection : nullptr;
@@ -188,6 +226,7 @@ TrackResult MarkerTracker::process(const cv::Mat& bgr, double time_s) {
     predicted_frames_ = 0;
     result.state = TrackState::kLost;
   }
+  ++frame_index_;
   result.times.total_ms = ms_since(start);
   return result;
 }

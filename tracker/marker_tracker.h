@@ -11,6 +11,7 @@
 #include <array>
 #include <optional>
 #include <string>
+#include <vector>
 
 #include <opencv2/core.hpp>
 
@@ -31,6 +32,15 @@ struct TrackerOptions {
   double candidate_confidence = 0.01;  // full-frame boxes kept as acquisition candidates
   int acquire_candidates = 6;       // how many are verified on a native-resolution crop
   double wedge_check_px = 40.0;     // verified boxes this large must show the wedge to win over a decoy
+  // Acquisition at native resolution (tracker/ring_proposals.h): each frame
+  // the best few ring proposals not yet rejected are verified on crops; the
+  // squashed full frame is searched only after this many frames in a row
+  // found nothing that way (0: never), and then for one frame.
+  bool native_proposals = true;
+  int proposals_verified_per_frame = 2;
+  int verify_input_size = 96;       // crop input for far candidates (native resolution for crops up to 96 px)
+  int full_frame_after = 3;
+  int rejected_memory_frames = 15;  // a rejected proposal is not verified again for this long
   double track_confidence = 0.05;   // to keep it from a crop
   double gate_chi2 = 13.8;          // 99.9 % of a 2-D Gaussian
   double gate_min_px = 6.0;         // never gate tighter than this
@@ -75,6 +85,14 @@ class MarkerTracker {
   MarkerKalman kalman_;
   std::optional<double> last_time_s_;
   int predicted_frames_ = 0;
+  int frame_index_ = 0;
+  int proposal_misses_ = 0;  // acquisition frames in a row whose proposals verified nothing
+  struct Rejected {
+    Eigen::Vector2d centre;
+    double width_px;
+    int frame;
+  };
+  std::vector<Rejected> rejected_;
 };
 
 }  // namespace ldy::tracker

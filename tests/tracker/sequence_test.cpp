@@ -113,17 +113,19 @@ TEST_P(TrackedSequence, MeetsTheShippedModelsFigures) {
 INSTANTIATE_TEST_SUITE_P(
     Sequences, TrackedSequence,
     // Measured with models/lightdenseyolo.onnx (step 1875), this machine:
-    //   far        five seeds (101-105) pooled: recall 0.774, CLE mean 1.08 px. Per seed 0.710 0.871
-    //              0.645 0.871 0.774: at 14-16 px the first detection (full frame at 320) comes
-    //              after 4 to 9 frames, and after it every frame is found. One seed alone swings
-    //              by 0.2 between realisations of the same scene (seed 101 gave 0.871 before the
-    //              renderer's sample numbers changed; seed 103 gave 0.677 then).
+    //   far        five seeds (101-105) pooled: recall 0.942, CLE mean 1.23 px (per seed 0.935
+    //              0.968 0.935 0.903 0.968; first lock on frame 0 or 1). Acquisition by native-
+    //              resolution ring proposals verified on 96 px crops (2026-12-14); before, with
+    //              the full frame at 320 only: 0.774, the first lock after 4 to 9 frames.
+    //   far70      a 70 m start (9.8-10.7 px), five seeds pooled: recall 0.910, CLE mean 0.93 px
+    //              (per seed 0.968 0.871 0.935 0.806 0.968); at 320 the marker is 2.5 x 4 px.
     //   close      recall 1.000, CLE mean 3.11 px, direction median 0.02 deg, known on 38 % of frames
     //   morning    recall 1.000, CLE mean 1.46 px
     //   afternoon  recall 0.968, CLE mean 1.77 px
     //   evening    recall 1.000, CLE mean 1.55 px
     //   wind       recall 1.000, CLE mean 2.13 px
-    ::testing::Values(Expectation{"far", 0.70, 2.0, -1, 0, 5}, Expectation{"close", 0.9, 5.0, 3.0, 0.25},
+    ::testing::Values(Expectation{"far", 0.90, 1.6, -1, 0, 5}, Expectation{"far70", 0.85, 1.4, -1, 0, 5},
+                      Expectation{"close", 0.9, 5.0, 3.0, 0.25},
                       Expectation{"morning", 0.9, 2.5, -1, 0}, Expectation{"afternoon", 0.85, 3.0, -1, 0},
                       Expectation{"evening", 0.9, 2.5, -1, 0}, Expectation{"wind", 0.9, 3.5, -1, 0}),
     [](const ::testing::TestParamInfo<Expectation>& info) { return std::string(info.param.sequence); });
