@@ -122,7 +122,8 @@ void BM_RingProposals(benchmark::State& state) {
   cv::transform(bgr, gray, cv::Matx13f(1.0f / 3, 1.0f / 3, 1.0f / 3));
   cv::setNumThreads(2);
   size_t n = 0;
-  for (auto _ : state) n += tracker::ring_proposals(gray).size();
+  tracker::RingProposer proposer;
+  for (auto _ : state) n += proposer.find(gray).size();
   benchmark::DoNotOptimize(n);
 }
 BENCHMARK(BM_RingProposals)->Unit(benchmark::kMillisecond)->UseRealTime();

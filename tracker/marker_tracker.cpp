@@ -17,13 +17,13 @@ namespace {
 using Clock = std::chrono::steady_clock;
 double ms_since(Clock::time_point t) { return std::chrono::duration<double, std::milli>(Clock::now() - t).count(); }
 
-// The paper's gray: the mean of R, G and B, over a region of the frame
-// (returned as a full-size image that is valid inside `region`).
-cv::Mat gray_mean(const cv::Mat& bgr, const cv::Rect& region) {
-  cv::Mat gray(bgr.size(), CV_8U, cv::Scalar(0));
+// The paper's gray: the mean of R, G and B, over a region of the frame, into
+// a full-size image (valid inside `region` only) that is reused frame to
+// frame: a fresh frame-sized buffer costs milliseconds of page faults.
+const cv::Mat& gray_mean(const cv::Mat& bgr, const cv::Rect& region, cv::Mat& gray) {
+  gray.create(bgr.size(), CV_8U);
   const cv::Rect r = region & cv::Rect(0, 0, bgr.cols, bgr.rows);
-  if (r.area() == 0) return gray;
-  cv::transform(bgr(r), gray(r), cv::Matx13f(1.0f / 3, 1.0f / 3, 1.0f / 3));
+  if (r.area() > 0) cv::transform(bgr(r), gray(r), cv::Matx13f(1.0f / 3, 1.0f / 3, 1.0f / 3));
   return gray;
 }
 
@@ -121,7 +121,7 @@ TrackResult MarkerTracker::process(const cv::Mat& bgr, double time_s) {
           const double margin = 0.15 * std::max(b[2] - b[0], b[3] - b[1]);
           const cv::Rect region(static_cast<int>(b[0] - margin), static_cast<int>(b[1] - margin),
                                 static_cast<int>(b[2] - b[0] + 2 * margin), static_cast<int>(b[3] - b[1] + 2 * margin));
-          if (profile_checker_v2(gray_mean(bgr, region), b).direction_deg) score += 1.0;
+          if (profile_checker_v2(gray_mean(bgr, region, gray_), b).direction_deg) score += 1.0;
         }
         if (score > best) best = score, chosen_detection = v;
         return true;
@@ -138,9 +138,9 @@ TrackResult MarkerTracker::process(const cv::Mat& bgr, double time_s) {
                                        return frame_index_ - r.frame > options_.rejected_memory_frames;
                                      }),
                       rejected_.end());
-      const cv::Mat gray = gray_mean(bgr, cv::Rect(0, 0, bgr.cols, bgr.rows));
+      const std::vector<RingProposal> proposals = proposer_.find(gray_mean(bgr, cv::Rect(0, 0, bgr.cols, bgr.rows), gray_));
       int verified = 0;
-      for (const RingProposal& p : ring_proposals(gray)) {
+      for (const RingProposal& p : proposals) {
         const Eigen::Vector2d centre(p.center_px[0], p.center_px[1]);
         const bool seen = std::any_of(rejected_.begin(), rejected_.end(), [&](const Rejected& r) {
           return (r.centre - centre).norm() < std::max(3.0, 0.5 * std::max(r.width_px, p.width_px));
@@ -183,7 +183,7 @@ TrackResult MarkerTracker::process(const cv::Mat& bgr, double time_s) {
       const double margin = 0.15 * std::max(b[2] - b[0], b[3] - b[1]);
       const cv::Rect region(static_cast<int>(b[0] - margin), static_cast<int>(b[1] - margin),
                             static_cast<int>(b[2] - b[0] + 2 * margin), static_cast<int>(b[3] - b[1] + 2 * margin));
-      const cv::Mat gray = gray_mean(bgr, region);
+      const cv::Mat& gray = gray_mean(bgr, region, gray_);
       result.times.preprocess_ms += ms_since(t);
       t = Clock::now();
       const ProfileResult profile =

@@ -17,6 +17,7 @@
 
 #include "tracker/detector.h"
 #include "tracker/kalman.h"
+#include "tracker/ring_proposals.h"
 
 namespace ldy::tracker {
 
@@ -93,6 +94,8 @@ class MarkerTracker {
     int frame;
   };
   std::vector<Rejected> rejected_;
+  RingProposer proposer_;
+  cv::Mat gray_;  // reused frame to frame
 };
 
 }  // namespace ldy::tracker

@@ -50,7 +50,7 @@ Rendered render_at(double altitude_m, const std::string& ground, uint64_t seed, 
 // The rank of the first proposal within a third of the marker's width of its
 // true centre; -1 if none.
 int rank_of_marker(const Rendered& r, std::vector<RingProposal>* out = nullptr) {
-  const auto proposals = ring_proposals(r.gray);
+  const auto proposals = RingProposer().find(r.gray);
   if (out) *out = proposals;
   const auto& c = *r.truth.center_px;
   for (size_t i = 0; i < proposals.size(); ++i)
