@@ -15,6 +15,7 @@
 #include "annotations/exporters.h"
 #include "annotations/voc.h"
 #include "dataset/convert.h"
+#include "dataset/voc_dataset.h"
 
 namespace ldy::dataset {
 
@@ -32,20 +33,6 @@ class Defects {
   std::vector<ReaderDefect> list_;
 };
 
-// Ids of an ImageSets list, with their line numbers.
-std::vector<std::pair<std::string, int>> read_list(const fs::path& path) {
-  std::vector<std::pair<std::string, int>> ids;
-  std::ifstream in(path);
-  std::string line;
-  int n = 0;
-  while (std::getline(in, line)) {
-    ++n;
-    const std::string id = line.substr(0, line.find_first_of(" \t\r"));
-    if (!id.empty()) ids.emplace_back(id, n);
-  }
-  return ids;
-}
-
 // torchvision 0.14 VOCDetection: root/VOCdevkit/VOC<year>/ holds this folder;
 // it reads ImageSets/Main/<image_set>.txt (train, val, trainval; test for
 // 2007) and opens JPEGImages/<id>.jpg and Annotations/<id>.xml for each line.
@@ -58,7 +45,7 @@ void check_voc(const fs::path& dir, Defects& defects) {
       defects.add(list.string(), std::string("missing: VOCDetection(image_set='") + set + "') raises FileNotFoundError");
       continue;
     }
-    for (const auto& [id, line] : read_list(list)) {
+    for (const auto& [id, line] : read_id_list(list.string())) {
       members[set].insert(id);
       const std::string where = list.string() + ":" + std::to_string(line);
       const fs::path image = dir / "JPEGImages" / (id + ".jpg");
@@ -237,20 +224,21 @@ void check_label_file(const fs::path& label, int classes, Defects& defects) {
   int n = 0;
   while (std::getline(in, line)) {
     ++n;
-    if (line.find_first_not_of(" \t\r") == std::string::npos) continue;
-    std::istringstream fields(line);
-    double cls, v[4];
-    std::string extra;
     const std::string where = label.string() + ":" + std::to_string(n);
-    if (!(fields >> cls >> v[0] >> v[1] >> v[2] >> v[3]) || (fields >> extra)) {
-      defects.add(where, "expected 'class cx cy w h'");
+    std::vector<annotations::YoloBox> boxes;
+    try {
+      boxes = annotations::parse_yolo_label(line, label.string() + ":" + std::to_string(n));
+    } catch (const std::exception& e) {
+      defects.add(where, "expected 'class cx cy w h' with an integer class");
       continue;
     }
-    if (cls != std::floor(cls) || cls < 0 || cls >= classes)
-      defects.add(where, "class " + std::to_string(cls) + " is not in 0.." + std::to_string(classes - 1));
-    for (double x : v)
-      if (!std::isfinite(x) || x < 0.0 || x > 1.0) defects.add(where, "a normalised value lies outside [0, 1]");
-    if (v[2] <= 0 || v[3] <= 0) defects.add(where, "width and height must be positive");
+    for (const auto& b : boxes) {
+      if (b.class_id < 0 || b.class_id >= classes)
+        defects.add(where, "class " + std::to_string(b.class_id) + " is not in 0.." + std::to_string(classes - 1));
+      for (double x : {b.cx, b.cy, b.w, b.h})
+        if (!std::isfinite(x) || x < 0.0 || x > 1.0) defects.add(where, "a normalised value lies outside [0, 1]");
+      if (b.w <= 0 || b.h <= 0) defects.add(where, "width and height must be positive");
+    }
   }
 }
 
@@ -294,7 +282,7 @@ void check_yolo(const fs::path& dir, Defects& defects) {
       for (const auto& e : fs::directory_iterator(entry))
         if (e.is_regular_file() && is_image_file(e.path())) check_image(e.path(), e.path().string());
     } else if (fs::is_regular_file(entry)) {
-      for (const auto& [line, number] : read_list(entry)) {
+      for (const auto& [line, number] : read_id_list(entry.string())) {
         const fs::path image = line.rfind("./", 0) == 0 ? entry.parent_path() / line.substr(2) : fs::path(line);
         const std::string where = entry.string() + ":" + std::to_string(number);
         if (!fs::is_regular_file(image)) defects.add(where, image.string() + " does not exist");
@@ -322,7 +310,7 @@ void check_yolo(const fs::path& dir, Defects& defects) {
       defects.add(obj_data.string(), key + " = " + value + " does not exist");
       continue;
     }
-    for (const auto& [image, number] : read_list(value)) {
+    for (const auto& [image, number] : read_id_list(value)) {
       const std::string where = value + ":" + std::to_string(number);
       for (const auto& [reader, label] : {std::pair<std::string, std::string>{"Darknet", darknet_label_path(image)},
                                           {"AlexeyAB's Darknet", alexeyab_darknet_label_path(image)}})

@@ -45,6 +45,19 @@ void check_image(const std::string& xml_path, const std::string& image_path, con
 
 }  // namespace
 
+std::vector<std::pair<std::string, int>> read_id_list(const std::string& path) {
+  std::vector<std::pair<std::string, int>> ids;
+  std::ifstream in(path);
+  std::string line;
+  int n = 0;
+  while (std::getline(in, line)) {
+    ++n;
+    const std::string id = line.substr(0, line.find_first_of(" \t\r"));
+    if (!id.empty()) ids.emplace_back(id, n);
+  }
+  return ids;
+}
+
 VocDataset read_voc_dataset(const std::string& dir_text) {
   VocDataset d;
   d.dir = dir_text;
@@ -70,14 +83,7 @@ VocDataset read_voc_dataset(const std::string& dir_text) {
   }
   for (const char* name : {"train", "val", "test"}) {
     const fs::path list = dir / "ImageSets" / "Main" / (std::string(name) + ".txt");
-    std::ifstream in(list);
-    if (!in) continue;
-    std::string line;
-    int n = 0;
-    while (std::getline(in, line)) {
-      ++n;
-      const std::string id = line.substr(0, line.find_first_of(" \t\r"));
-      if (id.empty()) continue;
+    for (const auto& [id, n] : read_id_list(list.string())) {
       if (!d.images.count(id))
         throw std::runtime_error(list.string() + ":" + std::to_string(n) + ": '" + id + "' has no annotation");
       d.splits[name].push_back(id);

@@ -5,6 +5,7 @@
 
 #include <map>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "annotations/exporters.h"
@@ -19,6 +20,11 @@ struct VocDataset {
   std::map<std::string, std::vector<std::string>> splits;      // train, val, test: ids in list order
   std::string image_path(const std::string& id) const;         // dir/JPEGImages/<filename>
 };
+
+// An ImageSets list: the id that starts each non-blank line, with its line
+// number (VOC's per-class lists add a flag after the id). Empty when the file
+// cannot be read.
+std::vector<std::pair<std::string, int>> read_id_list(const std::string& path);
 
 // Reads Annotations/*.xml, groundtruth.jsonl (if present) and
 // ImageSets/Main/{train,val,test}.txt. Throws std::runtime_error naming the

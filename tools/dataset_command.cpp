@@ -25,6 +25,7 @@
 #include "annotations/voc.h"
 #include "dataset/convert.h"
 #include "dataset/reader_rules.h"
+#include "dataset/voc_dataset.h"
 #include "render/ground_truth.h"
 #include "render/image_io.h"
 #include "render/random.h"
@@ -580,13 +581,7 @@ int run_validate(const std::string& dir_text) {
   if (fs::is_directory(dir / "ImageSets" / "Main")) {
     for (const auto& e : fs::directory_iterator(dir / "ImageSets" / "Main")) {
       if (e.path().extension() != ".txt") continue;
-      std::ifstream in(e.path());
-      std::string line;
-      int n = 0;
-      while (std::getline(in, line)) {
-        ++n;
-        const std::string id = line.substr(0, line.find_first_of(" \t\r"));
-        if (id.empty()) continue;
+      for (const auto& [id, n] : dataset::read_id_list(e.path().string())) {
         list_members[e.path().stem().string()].insert(id);
         if (!images.count(id) || !annotations_by_id.count(id))
           defect(e.path().string() + ":" + std::to_string(n) + ": '" + id + "' has no image or annotation");

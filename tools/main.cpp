@@ -170,6 +170,8 @@ int main(int argc, char** argv) {
       ->delimiter(',');
   stress_cmd->add_option("--frames", stress.frames, "Frames per point")->capture_default_str();
   stress_cmd->add_option("--seed", stress.seed, "Seed of every scene")->capture_default_str();
+  stress_cmd->add_option("--ground", stress.ground, "Ground texture of every scene (docs/scenes.md)")
+      ->capture_default_str();
   stress_cmd->add_flag("--quick", stress.quick, "Only the two ends of each sweep");
   stress_cmd->add_flag("--realtime", stress.realtime,
                        "Also track each point in real time (ldy track --realtime), reported as <method>-rt");

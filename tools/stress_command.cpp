@@ -108,7 +108,7 @@ std::vector<Sweep> make_sweeps(const StressOptions& o) {
 }
 
 // A short stretch of descent at the point's altitude (frames at 30 fps).
-std::string scene_yaml(const Point& p, const std::string& sweep, unsigned seed, int frames) {
+std::string scene_yaml(const Point& p, const std::string& sweep, unsigned seed, int frames, const std::string& ground) {
   const double speed = 1.5, drop = speed * (frames - 1) / 30.0;
   std::ostringstream y;
   y << "name: stress-" << sweep << "-" << p.label << "\nseed: " << seed << "\n";
@@ -116,7 +116,7 @@ std::string scene_yaml(const Point& p, const std::string& sweep, unsigned seed, 
     << ", descent_speed_mps: " << speed << ", offset_start_m: [1.5, -1], offset_end_m: [1.4, -0.9], yaw_deg: 30"
     << (p.shutter_s > 0 ? ", velocity_mps: [2, 0]" : "") << "}\n";
   y << "marker: {type: " << p.marker << ", yaw_deg: 50}\n";
-  y << "ground: {texture: concrete}\n";
+  y << "ground: {texture: " << ground << "}\n";
   y << "lighting: {local_time: \"" << p.local_time << "\", date: \"2017-09-20\"}\n";
   if (p.wind_mps > 0) y << "wind: {mean_mps: " << p.wind_mps << ", direction_deg: 70}\n";
   // The camera's auto exposure, as the Phantom 4 (and the training data);
@@ -146,9 +146,13 @@ int run_stress(const StressOptions& options) {
     const auto sweeps = make_sweeps(options);
     const fs::path out(options.out_dir);
     fs::create_directories(out);
-    json report = {{"seed", options.seed}, {"frames_per_point", options.frames}, {"sweeps", json::object()}};
+    json report = {{"seed", options.seed},
+                   {"ground", options.ground},
+                   {"frames_per_point", options.frames},
+                   {"sweeps", json::object()}};
     std::string md = "# ldy stress\n\nEach point: " + std::to_string(options.frames) +
-                     " frames of a slow descent (1.5 m/s) at 30 fps, seed " + std::to_string(options.seed) +
+                     " frames of a slow descent (1.5 m/s) at 30 fps over " + options.ground + ", seed " +
+                     std::to_string(options.seed) +
                      "; every method on the same frames. Recall: output box with IoU > 0.5; CLE: mean centre "
                      "error (px) on frames with an output.\n";
     for (const Sweep& sweep : sweeps) {
@@ -159,7 +163,7 @@ int run_stress(const StressOptions& options) {
         const fs::path dir = out / "sweeps" / sweep.name / p.label;
         fs::create_directories(dir);
         const std::string scene_path = (dir / "scene.yaml").string();
-        annotations::write_text_atomically(scene_path, scene_yaml(p, sweep.name, options.seed, options.frames));
+        annotations::write_text_atomically(scene_path, scene_yaml(p, sweep.name, options.seed, options.frames, options.ground));
         RenderOptions render;
         render.scene_path = scene_path;
         render.out_dir = (dir / "frames").string();

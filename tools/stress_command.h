@@ -18,6 +18,7 @@ struct StressOptions {
   std::vector<std::string> sweeps = {"altitude", "fog", "wind", "sun", "shutter", "distractors"};
   int frames = 13;          // frames per sweep point (a 0.4 s stretch of descent at 30 fps)
   unsigned seed = 1;
+  std::string ground = "concrete";  // the ground texture of every scene: concrete, grass, asphalt, ...
   bool quick = false;       // two points per sweep (tests)
   bool realtime = false;    // also run each method in real time (ldy track --realtime), reported as <method>-rt
   bool quiet = false;

@@ -267,7 +267,7 @@ TEST_F(Formats, ValidateForReadersNamesEachDefect) {
   std::ofstream(ultralytics_label_path(second), std::ios::app) << "3 0.5 0.5 0.1 0.1\n";
   d = check_for_reader(yolo.string(), Reader::kYolo);
   EXPECT_TRUE(has_defect(d, "Ultralytics looks for " + ultralytics_label_path(image))) << describe(d);
-  EXPECT_TRUE(has_defect(d, "class 3.000000 is not in 0..0")) << describe(d);
+  EXPECT_TRUE(has_defect(d, "class 3 is not in 0..0")) << describe(d);
 }
 
 TEST_F(Formats, ConvertRefusesWhatValidateWouldCatchAndWritesNothing) {
