@@ -28,8 +28,10 @@ void write_atomically(const std::string& path,
   std::error_code ec;
   fs::rename(tmp, target, ec);
   if (ec) {
-    fs::remove(tmp, ec);
-    throw std::runtime_error(path + ": cannot rename temporary file into place: " + ec.message());
+    const std::string reason = ec.message();  // before remove() overwrites ec
+    std::error_code ignored;
+    fs::remove(tmp, ignored);
+    throw std::runtime_error(path + ": cannot rename temporary file into place: " + reason);
   }
 }
 

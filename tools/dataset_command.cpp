@@ -34,6 +34,7 @@
 #include "scenes/recipe.h"
 #include "scenes/scene_loader.h"
 #include "tools/frame_writer.h"
+#include "tools/limits.h"
 
 namespace ldy::tools {
 
@@ -423,6 +424,8 @@ int run_generate(const GenerateOptions& o) {
   try {
     if (o.sequences && *o.sequences < 1) throw std::runtime_error("--sequences must be at least 1");
     if (o.frames && *o.frames < 1) throw std::runtime_error("--frames must be at least 1");
+    if (o.threads < 0 || o.threads > kMaxThreads)
+      throw std::runtime_error("--threads must be from 0 (all cores) to " + std::to_string(kMaxThreads));
     plan = make_plan(o, base_seed);
   } catch (const std::exception& e) {
     std::fprintf(stderr, "ldy generate: %s\n", e.what());

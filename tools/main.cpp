@@ -8,6 +8,7 @@
 
 #include <CLI/CLI.hpp>
 
+#include "tools/cli_checks.h"
 #include "tools/dataset_command.h"
 #include "tools/eval_command.h"
 #include "tools/render_command.h"
@@ -50,14 +51,15 @@ int main(int argc, char** argv) {
   render_cmd->add_option("--out", render.out_dir, "Output folder (must be empty or absent)")
       ->capture_default_str();
   auto* frames_opt = render_cmd->add_option("--frames", frames, "Render at most N frames")
-                         ->check(CLI::PositiveNumber);
+                         ->check(ldy::tools::whole_number(1, 10000000));
   render_cmd->add_option("--first", render.first_frame, "Index of the first frame to render")
-      ->check(CLI::NonNegativeNumber);
+      ->check(ldy::tools::whole_number(0, 10000000));
   render_cmd->add_option("--stride", render.stride, "Render every K-th frame")
-      ->check(CLI::PositiveNumber);
-  auto* seed_opt = render_cmd->add_option("--seed", seed, "Override the scene's seed");
+      ->check(ldy::tools::whole_number(1, 10000000));
+  auto* seed_opt = render_cmd->add_option("--seed", seed, "Override the scene's seed")
+                       ->check(ldy::tools::whole_number(0, UINT64_MAX));
   render_cmd->add_option("--threads", render.threads, "Worker threads (0: all cores)")
-      ->check(CLI::NonNegativeNumber);
+      ->check(ldy::tools::whole_number(0, ldy::tools::kMaxThreads));
   render_cmd->add_flag("--overwrite", render.overwrite, "Render into a non-empty folder");
   render_cmd->add_option("--video", render.video_path, "Also write the frames as an MP4 video (OpenCV)");
   render_cmd->add_flag("--quiet", render.quiet, "No progress lines");
@@ -73,17 +75,18 @@ int main(int argc, char** argv) {
       ->check(CLI::ExistingFile);
   auto* sequences_opt = generate_cmd->add_option("--sequences", generate_sequences,
                                                  "Number of sequences (a recipe sets its own)")
-                            ->check(CLI::PositiveNumber);
+                            ->check(ldy::tools::whole_number(1, 1000000));
   generate_cmd->add_option("--out", generate.out_dir, "Dataset folder (empty, or --resume)")->required();
   auto* generate_seed_opt =
-      generate_cmd->add_option("--seed", generate_seed, "Base seed; sequence seeds derive from it (default 1)");
+      generate_cmd->add_option("--seed", generate_seed, "Base seed; sequence seeds derive from it (default 1)")
+          ->check(ldy::tools::whole_number(0, UINT64_MAX));
   auto* generate_frames_opt = generate_cmd->add_option(
       "--frames", generate_frames, "At most F frames per sequence, spread evenly over the descent")
-                                  ->check(CLI::PositiveNumber);
+                                  ->check(ldy::tools::whole_number(1, 10000000));
   generate_cmd->add_option("--shard", shard, "Render only share I of N (I/N, I from 0)")->capture_default_str();
   generate_cmd->add_flag("--resume", generate.resume, "Continue an interrupted run in --out");
   generate_cmd->add_option("--threads", generate.threads, "Worker threads (0: all cores)")
-      ->check(CLI::NonNegativeNumber);
+      ->check(ldy::tools::whole_number(0, ldy::tools::kMaxThreads));
   generate_cmd->add_flag("--quiet", generate.quiet, "No progress output");
 
   std::string merge_out;
@@ -135,7 +138,9 @@ int main(int argc, char** argv) {
   track_cmd->add_flag("--full-frame", track.full_frame,
                       "Run the full 320x320 network on every frame (no crops around the prediction)");
   track_cmd->add_option("--fps", track.fps, "Frame rate of an image folder")->capture_default_str();
-  track_cmd->add_option("--threads", track.threads, "OpenCV DNN threads")->capture_default_str();
+  track_cmd->add_option("--threads", track.threads, "OpenCV DNN threads")
+      ->check(ldy::tools::whole_number(1, ldy::tools::kMaxThreads))
+      ->capture_default_str();
   track_cmd->add_flag("--realtime", track.realtime,
                       "Frames arrive on their time stamps; the tracker takes the newest when free and records the "
                       "others as skipped (each a miss)");
@@ -169,7 +174,9 @@ int main(int argc, char** argv) {
   stress_cmd->add_option("--sweeps", stress.sweeps, "altitude, fog, wind, sun, shutter, distractors (default: all)")
       ->delimiter(',');
   stress_cmd->add_option("--frames", stress.frames, "Frames per point")->capture_default_str();
-  stress_cmd->add_option("--seed", stress.seed, "Seed of every scene")->capture_default_str();
+  stress_cmd->add_option("--seed", stress.seed, "Seed of every scene")
+      ->check(ldy::tools::whole_number(0, UINT32_MAX))
+      ->capture_default_str();
   stress_cmd->add_option("--ground", stress.ground, "Ground texture of every scene (docs/scenes.md)")
       ->capture_default_str();
   stress_cmd->add_flag("--quick", stress.quick, "Only the two ends of each sweep");

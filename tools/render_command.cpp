@@ -22,6 +22,7 @@
 #include "scenes/scene_loader.h"
 #include "tools/default_scene.h"
 #include "tools/frame_writer.h"
+#include "tools/limits.h"
 
 namespace ldy::tools {
 
@@ -67,6 +68,10 @@ int run_render(const RenderOptions& options) {
     return 2;
   }
 
+  if (options.threads < 0 || options.threads > kMaxThreads) {
+    std::fprintf(stderr, "ldy render: --threads must be from 0 (all cores) to %d\n", kMaxThreads);
+    return 2;
+  }
   const fs::path out(options.out_dir);
   if (folder_has_entries(out) && !options.overwrite) {
     std::fprintf(stderr, "ldy render: %s is not empty (use --overwrite to render into it)\n",

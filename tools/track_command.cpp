@@ -1,5 +1,7 @@
 #include "tools/track_command.h"
 
+#include "tools/limits.h"
+
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -131,7 +133,10 @@ int run_track(const TrackOptions& options, tracker::TrackSummary* summary_out) {
                                   " apriltag, aruco; not '" + options.method + "'");
     }
     tracker_options.full_frame_every_frame = options.full_frame;
-    if (options.threads < 1) throw std::invalid_argument("--threads must be at least 1");
+    if (options.threads < 1 || options.threads > kMaxThreads)
+      throw std::invalid_argument("--threads must be from 1 to " + std::to_string(kMaxThreads));
+    if (!(options.fps > 0.0 && options.fps <= 10000.0))  // NaN and inf fail too (inf made every time_s 0)
+      throw std::invalid_argument("--fps must be a frame rate above 0 and at most 10000");
     if (!(options.slowdown > 0.0 && options.slowdown <= 1000.0))
       throw std::invalid_argument("--slowdown must be in (0, 1000]");
     cv::setNumThreads(options.threads);

@@ -77,5 +77,20 @@ TEST(AtomicFile, FailedWriteLeavesNothing) {
   EXPECT_THROW(write_text_atomically((dir / "no_such_dir" / "x.txt").string(), "x"), std::runtime_error);
 }
 
+TEST(AtomicFile, RenameOntoAFolderSaysWhyAndLeavesNothing) {
+  // `ldy track --out DIR` once said "cannot rename temporary file into place: Success".
+  const fs::path dir = fresh_dir("atomic_onto_folder");
+  fs::create_directories(dir / "results.jsonl" / "inside");
+  try {
+    write_text_atomically((dir / "results.jsonl").string(), "x\n");
+    ADD_FAILURE() << "wrote over a folder";
+  } catch (const std::runtime_error& e) {
+    const std::string what = e.what();
+    EXPECT_NE(what.find("results.jsonl: cannot rename temporary file into place: Is a directory"), std::string::npos)
+        << what;
+  }
+  for (const auto& entry : fs::directory_iterator(dir)) EXPECT_EQ(entry.path().filename(), "results.jsonl");
+}
+
 }  // namespace
 }  // namespace ldy::annotations

@@ -50,6 +50,28 @@ TEST(Cli, TrainingCommandsCheckTheirOptionsThroughLdy) {
   EXPECT_NE(unknown.output.find("no-such-option"), std::string::npos) << unknown.output;
 }
 
+// Numbers that used to wrap or print CLI11's whole type range are refused by
+// name, before anything runs.
+TEST(Cli, RefusesSeedsThatWouldWrapThreadCountsAndZeroFrames) {
+  for (const char* seed : {"-1", "18446744073709551616", "1180591620717411303424", "1e3"}) {
+    const Result r = run(std::string("render --out /nonexistent-ldy-out --seed ") + seed);
+    EXPECT_NE(r.status, 0) << seed;
+    EXPECT_NE(r.output.find(std::string("'") + seed + "' is not a whole number from 0 to 18446744073709551615"),
+              std::string::npos)
+        << r.output;
+  }
+  const Result threads = run("generate --scene " LDY_SOURCE_DIR "/scenes/default.yaml --out /nonexistent-ldy-out --threads 100000");
+  EXPECT_NE(threads.status, 0);
+  EXPECT_NE(threads.output.find("'100000' is not a whole number from 0 to 256"), std::string::npos) << threads.output;
+  const Result track = run("track --input /nonexistent --threads 100000");
+  EXPECT_NE(track.status, 0);
+  EXPECT_NE(track.output.find("'100000' is not a whole number from 1 to 256"), std::string::npos) << track.output;
+  const Result frames = run("render --out /nonexistent-ldy-out --frames 0");
+  EXPECT_NE(frames.status, 0);
+  EXPECT_NE(frames.output.find("'0' is not a whole number from 1 to 10000000"), std::string::npos) << frames.output;
+  EXPECT_LT(frames.output.size(), 400u) << frames.output;  // no 300-digit range
+}
+
 TEST(Cli, UnknownSubcommandFails) {
   const Result r = run("fly");
   EXPECT_NE(r.status, 0);

@@ -106,6 +106,11 @@ TEST(TrackCommand, RealtimeSkipsFramesWhenTheTrackerIsSlowerThanTheClock) {
   EXPECT_EQ(skipped_lines, realtime.skipped);
   track.slowdown = 0;
   EXPECT_EQ(run_track(track), 1);  // --slowdown must be positive
+  track.slowdown = 1;
+  for (double fps : {0.0, -30.0, std::numeric_limits<double>::infinity(), std::numeric_limits<double>::quiet_NaN()}) {
+    track.fps = fps;
+    EXPECT_EQ(run_track(track), 1) << fps;
+  }
 }
 
 }  // namespace
