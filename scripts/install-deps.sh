@@ -36,8 +36,9 @@ install_onnxruntime() {
   mkdir -p "$onnxruntime_dir"
   if ! npm install --prefix "$onnxruntime_dir" --no-audit --no-fund --ignore-scripts \
        "onnxruntime-node@$onnxruntime_version" >"$onnxruntime_dir/npm.log" 2>&1; then
-    echo "install-deps: warning: npm could not install onnxruntime-node (see .deps/onnxruntime/npm.log);" \
-         "the onnxruntime test will report itself skipped" >&2
+    echo "install-deps: warning: npm could not install onnxruntime-node;" \
+         "the onnxruntime test will report itself skipped. The end of .deps/onnxruntime/npm.log:" >&2
+    tail -n 15 "$onnxruntime_dir/npm.log" >&2 || true
   fi
 }
 

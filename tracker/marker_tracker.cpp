@@ -18,10 +18,11 @@ using Clock = std::chrono::steady_clock;
 double ms_since(Clock::time_point t) { return std::chrono::duration<double, std::milli>(Clock::now() - t).count(); }
 
 // The paper's gray: the mean of R, G and B, over a region of the frame, into
-// a full-size image (valid inside `region` only) that is reused frame to
-// frame: a fresh frame-sized buffer costs milliseconds of page faults.
+// a full-size image (zero outside `region`) that is reused frame to frame: a
+// fresh frame-sized buffer costs milliseconds of page faults.
 const cv::Mat& gray_mean(const cv::Mat& bgr, const cv::Rect& region, cv::Mat& gray) {
   gray.create(bgr.size(), CV_8U);
+  gray.setTo(0);  // outside the region, as a fresh image (the Profile Checker may read past it)
   const cv::Rect r = region & cv::Rect(0, 0, bgr.cols, bgr.rows);
   if (r.area() > 0) cv::transform(bgr(r), gray(r), cv::Matx13f(1.0f / 3, 1.0f / 3, 1.0f / 3));
   return gray;
@@ -46,6 +47,7 @@ void MarkerTracker::reset() {
   last_time_s_.reset();
   predicted_frames_ = 0;
   proposal_misses_ = 0;
+  last_marker_px_ = 0.0;
   rejected_.clear();
 }
 
@@ -109,12 +111,26 @@ TrackResult MarkerTracker::process(const cv::Mat& bgr, double time_s) {
     // decoy (the rings without the wedge) can look as confident as the
     // marker, so where a box is large enough to show it, the direction wedge
     // found by Profile Checker v2 outranks any confidence.
-    double best = -1.0;
-    auto verify = [&](const Eigen::Vector2d& centre, double size, int crop_input) {
+    struct Verified {
+      ImageDetection detection;
+      double score;  // confidence, + 1 where the wedge was found
+    };
+    auto verify = [&](const Eigen::Vector2d& centre, double size, int crop_input) -> std::optional<Verified> {
       const cv::Rect crop = square_around(centre, options_.crop_factor * size);
-      for (const ImageDetection& v : detector_.detect(bgr, crop, crop_input)) {
+      for (ImageDetection v : detector_.detect(bgr, crop, crop_input)) {
         if ((centre_of(v) - centre).norm() > std::max(8.0, size)) continue;
-        if (v.confidence < options_.acquire_confidence) return false;
+        if (v.confidence < options_.acquire_confidence) return std::nullopt;
+        // A marker filling half the crop may be cut by it (a proposal's crop
+        // is sized for a far marker): look again with a crop sized for the box.
+        const double found = std::max(v.bbox_px[2] - v.bbox_px[0], v.bbox_px[3] - v.bbox_px[1]);
+        if (found > 0.5 * crop.width) {
+          const cv::Rect again = square_around(centre_of(v), options_.crop_factor * found);
+          for (const ImageDetection& w : detector_.detect(bgr, again, options_.crop_size))
+            if ((centre_of(w) - centre_of(v)).norm() <= std::max(8.0, 0.5 * found)) {
+              if (w.confidence >= options_.acquire_confidence) v = w;
+              break;
+            }
+        }
         double score = v.confidence;
         const auto& b = v.bbox_px;
         if (b[2] - b[0] >= options_.wedge_check_px && b[3] - b[1] >= options_.wedge_check_px) {
@@ -123,12 +139,12 @@ TrackResult MarkerTracker::process(const cv::Mat& bgr, double time_s) {
                                 static_cast<int>(b[2] - b[0] + 2 * margin), static_cast<int>(b[3] - b[1] + 2 * margin));
           if (profile_checker_v2(gray_mean(bgr, region, gray_), b).direction_deg) score += 1.0;
         }
-        if (score > best) best = score, chosen_detection = v;
-        return true;
+        return Verified{v, score};
       }
-      return false;
+      return std::nullopt;
     };
-    const bool use_proposals = options_.native_proposals &&
+    std::vector<Verified> verified;
+    const bool use_proposals = options_.native_proposals && last_marker_px_ <= options_.proposals_max_marker_px &&
                                (options_.full_frame_after <= 0 || proposal_misses_ < options_.full_frame_after);
     if (use_proposals) {
       // The best few ring proposals of the native frame not rejected lately.
@@ -139,7 +155,7 @@ TrackResult MarkerTracker::process(const cv::Mat& bgr, double time_s) {
                                      }),
                       rejected_.end());
       const std::vector<RingProposal> proposals = proposer_.find(gray_mean(bgr, cv::Rect(0, 0, bgr.cols, bgr.rows), gray_));
-      int verified = 0;
+      int tried = 0;
       for (const RingProposal& p : proposals) {
         const Eigen::Vector2d centre(p.center_px[0], p.center_px[1]);
         const bool seen = std::any_of(rejected_.begin(), rejected_.end(), [&](const Rejected& r) {
@@ -148,11 +164,27 @@ TrackResult MarkerTracker::process(const cv::Mat& bgr, double time_s) {
         if (seen) continue;
         const double side = std::max<double>(options_.min_crop_px, options_.crop_factor * p.width_px);
         const int input = side <= 1.34 * options_.verify_input_size ? options_.verify_input_size : options_.crop_size;
-        if (!verify(centre, std::max(p.width_px, side / options_.crop_factor), input))
+        if (auto v = verify(centre, std::max(p.width_px, side / options_.crop_factor), input))
+          verified.push_back(*v);
+        else
           rejected_.push_back({centre, p.width_px, frame_index_});
-        if (++verified >= options_.proposals_verified_per_frame) break;
+        if (++tried >= options_.proposals_verified_per_frame) break;
       }
-      proposal_misses_ = chosen_detection ? 0 : proposal_misses_ + 1;
+      // Several passed (a decoy or a disc beside the marker): rank them again
+      // on the tracking crop's input, where the network tells them apart
+      // better than at native resolution.
+      if (verified.size() > 1)
+        for (Verified& v : verified) {
+          const double bonus = v.score - v.detection.confidence;
+          const double size = std::max(v.detection.bbox_px[2] - v.detection.bbox_px[0],
+                                       v.detection.bbox_px[3] - v.detection.bbox_px[1]);
+          if (auto again = verify(centre_of(v.detection), std::max(size, options_.min_crop_px / options_.crop_factor),
+                                  options_.crop_size))
+            v.score = again->detection.confidence + bonus;
+          else
+            v.score = bonus;
+        }
+      proposal_misses_ = verified.empty() ? proposal_misses_ + 1 : 0;
     } else {
       // The paper's full frame, squashed to 320 x 320: its best candidates,
       // however weak, each verified on a crop.
@@ -161,10 +193,13 @@ TrackResult MarkerTracker::process(const cv::Mat& bgr, double time_s) {
       for (int k = 0; k < std::min<int>(options_.acquire_candidates, static_cast<int>(candidates.size())); ++k) {
         const ImageDetection& c = candidates[k];
         const double size = 0.5 * ((c.bbox_px[2] - c.bbox_px[0]) + (c.bbox_px[3] - c.bbox_px[1]));
-        verify(centre_of(c), size, options_.crop_size);
+        if (auto v = verify(centre_of(c), size, options_.crop_size)) verified.push_back(*v);
       }
       proposal_misses_ = 0;
     }
+    double best = -1.0;
+    for (const Verified& v : verified)
+      if (v.score > best) best = v.score, chosen_detection = v.detection;
     if (chosen_detection) rejected_.clear();
   }
   result.times.detect_ms = ms_since(t);
@@ -204,6 +239,7 @@ TrackResult MarkerTracker::process(const cv::Mat& bgr, double time_s) {
     }
     t = Clock::now();
     kalman_.update(centre, size, noise);
+    last_marker_px_ = size;
     result.times.kalman_ms += ms_since(t);
     predicted_frames_ = 0;
     result.state = TrackState::kDetected;

@@ -38,9 +38,18 @@ struct TrackerOptions {
   // squashed full frame is searched only after this many frames in a row
   // found nothing that way (0: never), and then for one frame.
   bool native_proposals = true;
-  int proposals_verified_per_frame = 2;
-  int verify_input_size = 96;       // crop input for far candidates (native resolution for crops up to 96 px)
+  int proposals_verified_per_frame = 3;  // the best verified wins: distractors rank high too
+  // Crop input of the verification: 96, native resolution for a 96 px crop,
+  // where far markers pass best (a 70 m start locks on frame 0, against
+  // frame 12 at 128). When several pass they are ranked again at crop_size:
+  // at 96 the network scored a 14 px marker 0.59 and a decoy beside it 0.58,
+  // at 128 0.74 and 0.65.
+  int verify_input_size = 96;
   int full_frame_after = 3;
+  // A track lost while its marker was larger than this is searched for in the
+  // full frame only: the proposals' widths stop at 27 px, and parts of a
+  // large marker can pass for a small one.
+  double proposals_max_marker_px = 40.0;
   int rejected_memory_frames = 15;  // a rejected proposal is not verified again for this long
   double track_confidence = 0.05;   // to keep it from a crop
   double gate_chi2 = 13.8;          // 99.9 % of a 2-D Gaussian
@@ -88,6 +97,7 @@ class MarkerTracker {
   int predicted_frames_ = 0;
   int frame_index_ = 0;
   int proposal_misses_ = 0;  // acquisition frames in a row whose proposals verified nothing
+  double last_marker_px_ = 0.0;  // the size of the last detection in this sequence
   struct Rejected {
     Eigen::Vector2d centre;
     double width_px;

@@ -113,12 +113,12 @@ TEST_P(TrackedSequence, MeetsTheShippedModelsFigures) {
 INSTANTIATE_TEST_SUITE_P(
     Sequences, TrackedSequence,
     // Measured with models/lightdenseyolo.onnx (step 1875), this machine:
-    //   far        five seeds (101-105) pooled: recall 0.942, CLE mean 1.23 px (per seed 0.935
-    //              0.968 0.935 0.903 0.968; first lock on frame 0 or 1). Acquisition by native-
+    //   far        five seeds (101-105) pooled: recall 0.948, CLE mean 1.24 px (per seed 0.935
+    //              0.968 0.935 0.903 1.000; first lock on frame 0 or 1). Acquisition by native-
     //              resolution ring proposals verified on 96 px crops (2026-12-14); before, with
     //              the full frame at 320 only: 0.774, the first lock after 4 to 9 frames.
-    //   far70      a 70 m start (9.8-10.7 px), five seeds pooled: recall 0.910, CLE mean 0.93 px
-    //              (per seed 0.968 0.871 0.935 0.806 0.968); at 320 the marker is 2.5 x 4 px.
+    //   far70      a 70 m start (9.8-10.7 px), five seeds pooled: recall 0.897, CLE mean 0.88 px
+    //              (per seed 0.839 0.871 0.903 0.903 0.968); at 320 the marker is 2.5 x 4 px.
     //   close      recall 1.000, CLE mean 3.11 px, direction median 0.02 deg, known on 38 % of frames
     //   morning    recall 1.000, CLE mean 1.46 px
     //   afternoon  recall 0.968, CLE mean 1.77 px
