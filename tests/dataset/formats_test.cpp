@@ -21,6 +21,7 @@
 #include "dataset/convert.h"
 #include "dataset/reader_rules.h"
 #include "tests/test_files.h"
+#include "tests/test_process.h"
 #include "tools/dataset_command.h"
 
 namespace ldy::dataset {
@@ -30,22 +31,8 @@ namespace fs = std::filesystem;
 using nlohmann::json;
 using testing::slurp;
 
-struct ProcessResult {
-  int status = -1;
-  std::string out;
-};
-
-ProcessResult run(const std::string& command) {
-  ProcessResult r;
-  FILE* pipe = ::popen((command + " 2>&1").c_str(), "r");
-  if (!pipe) return r;
-  std::array<char, 4096> buffer;
-  size_t n;
-  while ((n = std::fread(buffer.data(), 1, buffer.size(), pipe)) > 0) r.out.append(buffer.data(), n);
-  const int raw = ::pclose(pipe);
-  r.status = WIFEXITED(raw) ? WEXITSTATUS(raw) : -1;
-  return r;
-}
+using testing::ProcessResult;
+ProcessResult run(const std::string& command) { return testing::run_command(command); }
 
 std::string python_readers(const std::string& arguments) {
   return std::string(LDY_SYSTEM_PYTHON3) + " " + LDY_SOURCE_DIR + "/tests/dataset/real_readers.py " + arguments;
@@ -127,8 +114,8 @@ fs::path Formats::tiny_, Formats::presets_;
 
 TEST_F(Formats, TorchvisionVocDetectionReadsEveryMainSet) {
   const ProcessResult r = run(python_readers("voc " + tiny_.string()));
-  ASSERT_EQ(r.status, 0) << r.out;
-  const json got = json::parse(r.out);
+  ASSERT_EQ(r.status, 0) << r.output;
+  const json got = json::parse(r.output);
   const size_t train = lines_of(tiny_ / "ImageSets/Main/train.txt").size();
   const size_t val = lines_of(tiny_ / "ImageSets/Main/val.txt").size();
   EXPECT_GT(train, 0u);
@@ -144,8 +131,8 @@ TEST_F(Formats, ExactGroundTruthScoresCocoApOneOnEveryShippedPreset) {
   EXPECT_TRUE(check_for_reader(coco.string(), Reader::kCoco).empty())
       << describe(check_for_reader(coco.string(), Reader::kCoco));
   const ProcessResult r = run(python_readers("coco-ap " + coco.string() + " " + presets_.string()));
-  ASSERT_EQ(r.status, 0) << r.out;
-  const json got = json::parse(r.out);
+  ASSERT_EQ(r.status, 0) << r.output;
+  const json got = json::parse(r.output);
   EXPECT_EQ(got["images"], 36);
   EXPECT_DOUBLE_EQ(got["ap"].get<double>(), 1.0);
   ASSERT_EQ(got["ap_by_scene"].size(), 12u) << got.dump();
@@ -163,8 +150,8 @@ TEST_F(Formats, RoundedCocoBoxesScoreBelowOneSoTheApCheckCanFail) {
   }
   std::ofstream(file) << doc.dump();
   const ProcessResult r = run(python_readers("coco-ap " + coco.string() + " " + presets_.string()));
-  ASSERT_EQ(r.status, 0) << r.out;
-  EXPECT_LT(json::parse(r.out)["ap"].get<double>(), 0.95) << r.out;
+  ASSERT_EQ(r.status, 0) << r.output;
+  EXPECT_LT(json::parse(r.output)["ap"].get<double>(), 0.95) << r.output;
 }
 
 TEST_F(Formats, CocoIdsAreTheSameInEverySplitFile) {

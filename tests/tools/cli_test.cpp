@@ -1,31 +1,17 @@
 // The ldy command line as a user meets it: every subcommand answers --help,
 // and the training commands, which run in ldy-train, answer through ldy.
-#include <sys/wait.h>
-
-#include <array>
-#include <cstdio>
 #include <string>
 
 #include <gtest/gtest.h>
 
+#include "tests/test_process.h"
+
+namespace ldy {
 namespace {
 
-struct Result {
-  int status = -1;
-  std::string output;
-};
+using Result = testing::ProcessResult;
 
-Result run(const std::string& arguments) {
-  Result result;
-  FILE* pipe = ::popen((std::string(LDY_BINARY) + " " + arguments + " 2>&1").c_str(), "r");
-  if (!pipe) return result;
-  std::array<char, 4096> buffer;
-  size_t n;
-  while ((n = std::fread(buffer.data(), 1, buffer.size(), pipe)) > 0) result.output.append(buffer.data(), n);
-  const int raw = ::pclose(pipe);
-  result.status = WIFEXITED(raw) ? WEXITSTATUS(raw) : -1;
-  return result;
-}
+Result run(const std::string& arguments) { return testing::run_command(std::string(LDY_BINARY) + " " + arguments); }
 
 TEST(Cli, EverySubcommandAnswersHelp) {
   const Result top = run("--help");
@@ -79,3 +65,4 @@ TEST(Cli, UnknownSubcommandFails) {
 }
 
 }  // namespace
+}  // namespace ldy

@@ -16,6 +16,7 @@
 #include <opencv2/core.hpp>
 
 #include "tests/test_files.h"
+#include "tests/test_process.h"
 #include "tracker/detector.h"
 #include "tracker/onnx_metadata.h"
 
@@ -53,14 +54,9 @@ TEST(ShippedModel, OnnxRuntimeRunsItAtEveryTrackerSizeAndAgreesWithOpenCvDnn) {
                testing::fresh_path("ort_out_" + std::to_string(size) + ".f32").string();
     expected.push_back(detector.forward(blob).clone());
   }
-  FILE* pipe = ::popen((command + " 2>&1").c_str(), "r");
-  ASSERT_NE(pipe, nullptr);
-  std::string printed;
-  std::array<char, 4096> buffer;
-  size_t n;
-  while ((n = std::fread(buffer.data(), 1, buffer.size(), pipe)) > 0) printed.append(buffer.data(), n);
-  const int status = ::pclose(pipe);
-  ASSERT_TRUE(WIFEXITED(status) && WEXITSTATUS(status) == 0) << printed;
+  const testing::ProcessResult run = testing::run_command(command);
+  ASSERT_EQ(run.status, 0) << run.output;
+  const std::string& printed = run.output;
   const auto dims = nlohmann::json::parse(printed);
   for (size_t i = 0; i < sizes.size(); ++i) {
     const int grid = sizes[i] / 16;
