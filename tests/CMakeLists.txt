@@ -50,7 +50,7 @@ set_source_files_properties(render/image_measure.cpp PROPERTIES COMPILE_OPTIONS 
 # libtorch's OpenMP threads spin while they wait: beside another busy test
 # process on 2 cores the training test slows ten-fold. It runs alone.
 ldy_test(test_training SERIAL training/onnx_export_test.cpp training/training_test.cpp)
-target_link_libraries(test_training PRIVATE ldy_training)
+target_link_libraries(test_training PRIVATE ldy_training nlohmann_json::nlohmann_json)
 ldy_test(test_tracker tracker/profile_checker_test.cpp tracker/kalman_test.cpp tracker/inputs_test.cpp
          tracker/sequence_test.cpp tracker/fiducial_test.cpp tracker/shipped_model_test.cpp tracker/ring_proposals_test.cpp
          tracker/baseline_trackers_test.cpp

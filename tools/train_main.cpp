@@ -30,6 +30,21 @@ int main(int argc, char** argv) {
   train_cmd->add_option("--out", train.out_dir, "Run folder: checkpoint.pt, state.json, log.jsonl")->required();
   train_cmd->add_option("--val-split", train.val_split, "Validation split list")->capture_default_str();
   train_cmd->add_flag("--resume", train.resume, "Continue the run in --out (same options)");
+  train_cmd->add_option("--init-from", train.init_from,
+                        "Start from this run's weights, network and anchors (fine-tuning)")
+      ->check(CLI::ExistingDirectory);
+  train_cmd->add_option("--frame-share", train.sampler.frame_share, "Share of full-frame windows")
+      ->capture_default_str();
+  train_cmd->add_option("--zoom-share", train.sampler.zoom_share, "Share of zoom windows around the marker")
+      ->capture_default_str();
+  train_cmd->add_option("--native-share", train.sampler.native_share,
+                        "Share of the tracker's crops around the marker, max(96, 3 x marker) px")
+      ->capture_default_str();
+  train_cmd->add_option("--hard-negative-share", train.sampler.hard_negative_share,
+                        "Share of the same crops around ring proposals that are not the marker")
+      ->capture_default_str();
+  train_cmd->add_option("--hard-negatives", train.hard_negatives_per_image, "Ring proposals kept per image")
+      ->capture_default_str();
   train_cmd->add_option("--time-budget", train.time_budget_s, "Stop with a checkpoint after this many seconds (0: none)")
       ->capture_default_str();
   train_cmd->add_option("--max-steps", train.max_steps, "Stop with a checkpoint after this many steps (0: none)")

@@ -77,8 +77,15 @@ StepPlan plan_step(const TrainOptions& options, const std::vector<CurriculumPhas
   plan.input_size = phase.sizes[draw % phase.sizes.size()];
   plan.sampler = options.sampler;
   if (phase.frame_share >= 0.0) {
-    plan.sampler.frame_share = phase.frame_share;
-    plan.sampler.zoom_share = std::min(plan.sampler.zoom_share, 1.0 - phase.frame_share);
+    // The frame share wins; zoom, native and hard-negative windows, in that
+    // order, give up what no longer fits.
+    SamplerOptions& s = plan.sampler;
+    s.frame_share = phase.frame_share;
+    double left = 1.0 - s.frame_share;
+    for (double* share : {&s.zoom_share, &s.native_share, &s.hard_negative_share}) {
+      *share = std::min(*share, left);
+      left -= *share;
+    }
   }
   return plan;
 }

@@ -9,6 +9,7 @@
 
 #include "render/random.h"
 #include "tracker/network_input.h"
+#include "tracker/ring_proposals.h"
 
 namespace ldy::training {
 
@@ -20,8 +21,12 @@ void SamplerOptions::check() const {
   };
   in_unit(frame_share, "frame_share");
   in_unit(zoom_share, "zoom_share");
-  if (frame_share + zoom_share > 1.0 + 1e-12)
-    throw std::invalid_argument("sampler: frame_share + zoom_share must not exceed 1");
+  in_unit(native_share, "native_share");
+  in_unit(hard_negative_share, "hard_negative_share");
+  if (frame_share + zoom_share + native_share + hard_negative_share > 1.0 + 1e-12)
+    throw std::invalid_argument("sampler: frame, zoom, native and hard-negative shares must not sum above 1");
+  if (!(native_min_px >= 16.0 && native_factor >= 1.0))
+    throw std::invalid_argument("sampler: need native_min_px >= 16 and native_factor >= 1");
   in_unit(jitter, "jitter");
   if (!(zoom_min_share > 0.0 && zoom_min_share <= zoom_max_share && zoom_max_share <= 1.0))
     throw std::invalid_argument("sampler: need 0 < zoom_min_share <= zoom_max_share <= 1");
@@ -52,15 +57,32 @@ SampleGeometry Sampler::geometry(uint64_t step, uint32_t slot, int input_size) c
   const auto u2 = render::philox_uniform4(seed_, RandomStream::kTrainingSample, step_lo, step_hi, slot * 4 + 2);
   const double W = image.width, H = image.height;
 
+  double x0 = 0, y0 = 0, w = W, h = H;
+  const double zoom_end = options_.frame_share + options_.zoom_share;
+  const double native_end = zoom_end + options_.native_share;
+  const double hard_end = native_end + options_.hard_negative_share;
   if (u0[0] < options_.frame_share) {
     g.kind = WindowKind::kFrame;
-  } else if (u0[0] < options_.frame_share + options_.zoom_share && !image.boxes.empty()) {
+  } else if (u0[0] < zoom_end && !image.boxes.empty()) {
     g.kind = WindowKind::kZoom;
+  } else if (u0[0] >= zoom_end && u0[0] < native_end && !image.boxes.empty()) {
+    g.kind = WindowKind::kNative;
+  } else if (u0[0] >= native_end && u0[0] < hard_end && !image.hard_negatives.empty()) {
+    g.kind = WindowKind::kHardNegative;
   } else {
     g.kind = WindowKind::kRandom;
   }
+  // The tracker's crop around a centre of a given size: square, its side
+  // jittered by up to a fifth either way, the centre off by up to `shift`
+  // of the side.
+  auto tracker_crop = [&](double cx, double cy, double size, double shift) {
+    const double side = std::max(options_.native_min_px, options_.native_factor * size) *
+                        std::exp(lerp(-0.2, 0.2, u0[2]));
+    w = h = side;
+    x0 = cx + lerp(-shift, shift, u1[0]) * side - side / 2;
+    y0 = cy + lerp(-shift, shift, u1[1]) * side - side / 2;
+  };
   const double aspect = std::exp(lerp(-options_.max_aspect_log, options_.max_aspect_log, u0[1]));
-  double x0 = 0, y0 = 0, w = W, h = H;
   if (g.kind == WindowKind::kFrame) {
     const double j = options_.jitter;
     const double left = lerp(-j, j, u1[0]) * W, right = lerp(-j, j, u1[1]) * W;
@@ -80,6 +102,14 @@ SampleGeometry Sampler::geometry(uint64_t step, uint32_t slot, int input_size) c
     const double cy = 0.5 * (box[1] + box[3]) + 0.5 + lerp(-0.45, 0.45, u1[1]) * h;
     x0 = cx - w / 2;
     y0 = cy - h / 2;
+  } else if (g.kind == WindowKind::kNative) {
+    const auto& box = image.boxes[0];
+    tracker_crop(0.5 * (box[0] + box[2]) + 0.5, 0.5 * (box[1] + box[3]) + 0.5,
+                 std::max(box[2] - box[0], box[3] - box[1]), 0.3);
+  } else if (g.kind == WindowKind::kHardNegative) {
+    const size_t pick = static_cast<size_t>(u1[2] * image.hard_negatives.size()) % image.hard_negatives.size();
+    const auto& n = image.hard_negatives[pick];
+    tracker_crop(n[0] + 0.5, n[1] + 0.5, n[2], 0.15);
   } else {
     const double length = std::exp(lerp(std::log(64.0), std::log(std::max(65.0, std::min(W, H))), u0[2]));
     w = std::min(W, length * aspect);
@@ -107,6 +137,25 @@ SampleGeometry Sampler::geometry(uint64_t step, uint32_t slot, int input_size) c
     g.boxes.push_back(c);
   }
   return g;
+}
+
+void find_hard_negatives(std::vector<LabeledImage>& images, int per_image) {
+  tracker::RingProposer proposer;
+  cv::Mat gray;
+  for (LabeledImage& image : images) {
+    image.hard_negatives.clear();
+    const cv::Mat bgr = read_image_bgr(image.image_path);
+    cv::transform(bgr, gray, cv::Matx13f(1.0f / 3, 1.0f / 3, 1.0f / 3));  // the tracker's gray
+    for (const tracker::RingProposal& p : proposer.find(gray)) {
+      const bool on_marker = std::any_of(image.boxes.begin(), image.boxes.end(), [&](const auto& b) {
+        const double size = std::max({b[2] - b[0], b[3] - b[1], p.width_px});
+        return std::hypot(p.center_px[0] - 0.5 * (b[0] + b[2]), p.center_px[1] - 0.5 * (b[1] + b[3])) < size;
+      });
+      if (on_marker) continue;
+      image.hard_negatives.push_back({p.center_px[0], p.center_px[1], p.width_px});
+      if (static_cast<int>(image.hard_negatives.size()) >= per_image) break;
+    }
+  }
 }
 
 cv::Mat read_image_bgr(const std::string& path) {

@@ -8,6 +8,12 @@
 //    acquires (the paper's 1280 x 720 -> 320 x 320);
 //  - zoom: a window around a marker, sized so the marker spans a random
 //    share of it, as the tracker sees its crop around the prediction;
+//  - native: a square around a marker of the side the tracker crops,
+//    max(96 px, 3 x the marker), give or take a fifth, so that far markers
+//    reach the network at (nearly) native resolution as in acquisition;
+//  - hard negative: the same square around a ring proposal that is not the
+//    marker (a white disc, a ring, a decoy, a texture blob: what the
+//    tracker's first stage finds and the network must reject);
 //  - random: a window anywhere, mostly negatives.
 // Then YOLO v2's photometric augmentation (exposure, saturation, hue) and a
 // horizontal flip.
@@ -26,6 +32,10 @@ namespace ldy::training {
 struct SamplerOptions {
   double frame_share = 0.25;     // shares of the three window kinds; the rest is random
   double zoom_share = 0.55;
+  double native_share = 0.0;     // native and hard-negative windows (0 in runs before they existed)
+  double hard_negative_share = 0.0;
+  double native_min_px = 96.0;   // the tracker's smallest crop side (TrackerOptions::min_crop_px)
+  double native_factor = 3.0;    // its crop side / marker side (TrackerOptions::crop_factor)
   double jitter = 0.2;           // YOLO v2's crop jitter for frame windows
   double zoom_min_share = 0.04;  // marker side / window side in zoom windows
   double zoom_max_share = 0.6;
@@ -41,7 +51,7 @@ struct SamplerOptions {
   void check() const;
 };
 
-enum class WindowKind { kFrame, kZoom, kRandom };
+enum class WindowKind { kFrame, kZoom, kNative, kHardNegative, kRandom };
 
 struct SampleGeometry {
   size_t image_index = 0;
@@ -70,6 +80,12 @@ class Sampler {
   SamplerOptions options_;
   uint64_t seed_;
 };
+
+// Fills each image's hard_negatives with its best ring proposals
+// (tracker/ring_proposals.h) that are not a marker: at most `per_image`,
+// none closer to a marker box than its size. Reads every image once; throws
+// std::runtime_error naming an unreadable one.
+void find_hard_negatives(std::vector<LabeledImage>& images, int per_image);
 
 // Reads an image as 8-bit BGR; throws std::runtime_error naming it.
 cv::Mat read_image_bgr(const std::string& path);

@@ -30,6 +30,11 @@ struct TrainOptions {
   std::string train_split = "train";
   std::string val_split = "val";
   bool resume = false;                  // continue the run in out_dir
+  // Start from another run's weights (its checkpoint.pt) and network, anchors
+  // included, instead of random ones: a fine-tuning run with its own
+  // schedule. Empty: from scratch.
+  std::string init_from;
+  int hard_negatives_per_image = 8;     // ring proposals kept per image for hard-negative windows
   double time_budget_s = 0.0;           // stop (with a checkpoint) after this long; 0: no limit
   int64_t max_steps = 0;                // stop (with a checkpoint) after this many steps here; 0: no limit
   double checkpoint_interval_s = 300.0; // also checkpoint this often

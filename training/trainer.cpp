@@ -40,6 +40,7 @@ void TrainOptions::check() const {
   if (images < 1) bad("--images must be positive");
   if (epoch_images < 1) bad("--epoch-images must be positive");
   if (max_steps < 0) bad("--max-steps must not be negative");
+  if (hard_negatives_per_image < 1) bad("--hard-negatives must be at least 1");
   if (!(learning_rate > 0.0)) bad("--lr must be positive");
   if (!(momentum >= 0.0 && momentum < 1.0)) bad("--momentum must be in [0, 1)");
   if (!(weight_decay >= 0.0)) bad("--decay must not be negative");
@@ -284,9 +285,13 @@ tracker::NetworkSpec spec_from_json(const json& j, const std::string& source) {
   return tracker::NetworkSpec::from_metadata(metadata, source);
 }
 
+std::string absolute_path(const std::string& path) {
+  return path.empty() ? std::string() : fs::absolute(path).lexically_normal().string();
+}
+
 // The options that define a run: a resumed run must repeat them.
 json run_identity(const TrainOptions& o) {
-  return {{"data_dir", fs::absolute(o.data_dir).lexically_normal().string()},
+  return {{"data_dir", absolute_path(o.data_dir)},
           {"train_split", o.train_split},
           {"val_split", o.val_split},
           {"seed", annotations::seed_to_json(o.seed)},
@@ -312,7 +317,25 @@ json run_identity(const TrainOptions& o) {
           {"head_channels", o.network.head_channels},
           {"val_images", o.val_images},
           {"val_size", o.val_size},
-          {"val_crop_size", o.val_crop_size}};
+          {"val_crop_size", o.val_crop_size},
+          {"frame_share", o.sampler.frame_share},
+          {"zoom_share", o.sampler.zoom_share},
+          {"native_share", o.sampler.native_share},
+          {"hard_negative_share", o.sampler.hard_negative_share},
+          {"hard_negatives_per_image", o.hard_negatives_per_image},
+          {"init_from", absolute_path(o.init_from)}};
+}
+
+// What a run written before an identity field existed implicitly had: a
+// resumed old run matches when this run keeps the field at that value.
+json identity_default(const std::string& key) {
+  const TrainOptions defaults;
+  const json d = run_identity(defaults);
+  static const char* const kLater[] = {"frame_share",         "zoom_share", "native_share", "hard_negative_share",
+                                       "hard_negatives_per_image", "init_from"};
+  for (const char* k : kLater)
+    if (key == k) return d[key];
+  return json();
 }
 
 json read_json_file(const std::string& path) {
@@ -345,9 +368,30 @@ TrainResult run_train(const TrainOptions& options_in) {
   const std::string state_path = (out / "state.json").string(), checkpoint_path = (out / "checkpoint.pt").string(),
                     log_path = (out / "log.jsonl").string();
 
-  const auto train_images = load_voc_split(options.data_dir, options.train_split);
+  auto train_images = load_voc_split(options.data_dir, options.train_split);
+  if (options.sampler.hard_negative_share > 0.0) {
+    const auto t = std::chrono::steady_clock::now();
+    find_hard_negatives(train_images, options.hard_negatives_per_image);
+    size_t count = 0;
+    for (const LabeledImage& image : train_images) count += image.hard_negatives.size();
+    if (!options.quiet)
+      std::printf("ldy train: %zu hard negatives (ring proposals off the marker) in %zu images, %.0f s\n", count,
+                  train_images.size(), seconds_since(t));
+  }
   const auto val_images = load_voc_split(options.data_dir, options.val_split);
 
+  if (!options.init_from.empty()) {
+    // The network, anchors included, is the one whose weights are loaded.
+    const std::string init_state = (fs::path(options.init_from) / "state.json").string();
+    const json from = read_json_file(init_state);
+    if (!from.contains("network")) throw std::runtime_error(init_state + ": missing field 'network'");
+    const tracker::NetworkSpec spec = spec_from_json(from["network"], init_state);
+    if (spec.gray_input != options.network.gray_input)
+      throw std::runtime_error(init_state + ": field 'network' has " +
+                               (spec.gray_input ? "gray" : "colour") + " input but this run asks for " +
+                               (options.network.gray_input ? "gray (--gray)" : "colour (no --gray)"));
+    options.network = spec;
+  }
   json state;
   if (options.resume) {
     state = read_json_file(state_path);
@@ -357,17 +401,20 @@ TrainResult run_train(const TrainOptions& options_in) {
     // A run written before seeds became strings holds its seed as a number.
     if (state["identity"].contains("seed") && state["identity"]["seed"].is_number_unsigned())
       state["identity"]["seed"] = annotations::seed_to_json(state["identity"]["seed"].get<uint64_t>());
-    for (auto it = identity.begin(); it != identity.end(); ++it)
-      if (state["identity"].value(it.key(), json()) != *it)
-        throw std::runtime_error(state_path + ": field 'identity." + it.key() + "' is " +
-                                 state["identity"].value(it.key(), json()).dump() + " but this run has " + it->dump() +
-                                 "; resume with the same options");
+    for (auto it = identity.begin(); it != identity.end(); ++it) {
+      const json saved = state["identity"].value(it.key(), identity_default(it.key()));
+      if (saved != *it)
+        throw std::runtime_error(state_path + ": field 'identity." + it.key() + "' is " + saved.dump() +
+                                 " but this run has " + it->dump() + "; resume with the same options");
+    }
     options.network = spec_from_json(state["network"], state_path);
   } else {
     if (fs::exists(out) && !fs::is_empty(out))
       throw std::runtime_error(options.out_dir + ": run folder is not empty (use --resume to continue it)");
     fs::create_directories(out);
-    if (options.anchors == "kmeans") {
+    if (!options.init_from.empty()) {
+      if (!options.quiet) std::printf("ldy train: network and anchors of %s\n", options.init_from.c_str());
+    } else if (options.anchors == "kmeans") {
       double mean_iou = 0.0;
       options.network.anchors = compute_kmeans_anchors(options, 4000, &mean_iou);
       if (!options.quiet) std::printf("ldy train: k-means anchors (mean IoU %.3f)\n", mean_iou);
@@ -388,6 +435,13 @@ TrainResult run_train(const TrainOptions& options_in) {
                                                        .momentum(options.momentum)
                                                        .weight_decay(options.weight_decay));
   int64_t step = state["step"].get<int64_t>();
+  if (step == 0 && !options.init_from.empty()) {
+    const int64_t from_step = load_checkpoint((fs::path(options.init_from) / "checkpoint.pt").string(), model, nullptr);
+    state["init_from_step"] = from_step;
+    if (!options.quiet)
+      std::printf("ldy train: weights of %s at its step %lld\n", options.init_from.c_str(),
+                  static_cast<long long>(from_step));
+  }
   if (options.resume && step > 0) {
     const int64_t saved = load_checkpoint(checkpoint_path, model, &optimizer);
     if (saved != step)

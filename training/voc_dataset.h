@@ -15,6 +15,9 @@ struct LabeledImage {
   // Marker boxes in image pixels, OpenCV pixel centres (as bbox_px), from the
   // VOC indices: x0 = xmin - 1.5, x1 = xmax - 0.5.
   std::vector<std::array<double, 4>> boxes;
+  // Look-alikes that are not a marker: centre x, y and width, px (filled by
+  // find_hard_negatives, training/sampler.h).
+  std::vector<std::array<double, 3>> hard_negatives;
 };
 
 // Reads ImageSets/Main/<split>.txt and each image's annotation. Throws

@@ -5,8 +5,11 @@
 #include <filesystem>
 #include <fstream>
 
+#include <nlohmann/json.hpp>
+
 #include "tests/test_files.h"
 #include "tools/dataset_command.h"
+#include "training/sampler.h"
 #include "training/train.h"
 #include "training/voc_dataset.h"
 
@@ -14,6 +17,7 @@ namespace ldy::training {
 namespace {
 
 namespace fs = std::filesystem;
+using json = nlohmann::json;
 
 tracker::NetworkSpec small_spec() {
   tracker::NetworkSpec spec;
@@ -141,6 +145,126 @@ TEST(Training, BadInputsGiveClearErrors) {
     FAIL() << "no error for a missing id";
   } catch (const std::runtime_error& e) {
     EXPECT_NE(std::string(e.what()).find("broken.txt:2"), std::string::npos) << e.what();
+  }
+}
+
+// The tracker's crops: square, max(96, 3 x marker) px give or take a fifth,
+// the marker inside and labelled.
+TEST(Sampler, NativeWindowsAreTheTrackersCrops) {
+  const auto images = load_voc_split(small_dataset(), "train");
+  SamplerOptions options;
+  options.frame_share = options.zoom_share = 0.0;
+  options.native_share = 1.0;
+  const Sampler sampler(images, options, 3);
+  int native = 0;
+  for (uint32_t slot = 0; slot < 200; ++slot) {
+    const SampleGeometry g = sampler.geometry(7, slot, 96);
+    const LabeledImage& image = images[g.image_index];
+    if (image.boxes.empty()) {
+      EXPECT_EQ(g.kind, WindowKind::kRandom);
+      continue;
+    }
+    ++native;
+    ASSERT_EQ(g.kind, WindowKind::kNative);
+    const auto& b = image.boxes[0];
+    const double expected = std::max(96.0, 3.0 * std::max(b[2] - b[0], b[3] - b[1]));
+    EXPECT_EQ(g.window.width, g.window.height);
+    EXPECT_GE(g.window.width, std::floor(expected * std::exp(-0.2)));
+    EXPECT_LE(g.window.width, std::ceil(expected * std::exp(0.2)));
+    const double cx = (b[0] + b[2]) / 2 + 0.5, cy = (b[1] + b[3]) / 2 + 0.5;
+    EXPECT_LE(std::abs(g.window.x + g.window.width / 2.0 - cx), 0.3 * g.window.width + 1);
+    EXPECT_LE(std::abs(g.window.y + g.window.height / 2.0 - cy), 0.3 * g.window.height + 1);
+    EXPECT_EQ(g.boxes.size(), 1u) << "the marker is inside its crop";
+  }
+  EXPECT_GT(native, 100);
+}
+
+TEST(Sampler, HardNegativesAreProposalsOffTheMarker) {
+  auto images = load_voc_split(small_dataset(), "train");
+  find_hard_negatives(images, 4);
+  size_t total = 0;
+  for (const LabeledImage& image : images) {
+    EXPECT_LE(image.hard_negatives.size(), 4u);
+    total += image.hard_negatives.size();
+    for (const auto& n : image.hard_negatives)
+      for (const auto& b : image.boxes) {
+        const double size = std::max({b[2] - b[0], b[3] - b[1], n[2]});
+        EXPECT_GE(std::hypot(n[0] - (b[0] + b[2]) / 2, n[1] - (b[1] + b[3]) / 2), size) << image.id;
+      }
+  }
+  ASSERT_GT(total, 0u) << "textured ground always has some blob the proposer likes";
+  SamplerOptions options;
+  options.frame_share = options.zoom_share = 0.0;
+  options.hard_negative_share = 1.0;
+  const Sampler sampler(images, options, 3);
+  int hard = 0;
+  for (uint32_t slot = 0; slot < 100; ++slot) {
+    const SampleGeometry g = sampler.geometry(2, slot, 96);
+    if (images[g.image_index].hard_negatives.empty()) continue;
+    ASSERT_EQ(g.kind, WindowKind::kHardNegative);
+    ++hard;
+    const bool centred = std::any_of(images[g.image_index].hard_negatives.begin(),
+                                     images[g.image_index].hard_negatives.end(), [&](const auto& n) {
+                                       return std::abs(g.window.x + g.window.width / 2.0 - n[0] - 0.5) <=
+                                                  0.15 * g.window.width + 1 &&
+                                              std::abs(g.window.y + g.window.height / 2.0 - n[1] - 0.5) <=
+                                                  0.15 * g.window.height + 1;
+                                     });
+    EXPECT_TRUE(centred) << "slot " << slot;
+  }
+  EXPECT_GT(hard, 0);
+  SamplerOptions too_much;
+  too_much.native_share = 0.5;  // 0.25 + 0.55 + 0.5 > 1
+  EXPECT_THROW(too_much.check(), std::invalid_argument);
+}
+
+// A fine-tuning run starts from another run's weights and network.
+TEST(Training, InitFromStartsFromAnotherRunsWeights) {
+  TrainOptions base = small_run(ldy::testing::fresh_path("init_base").string());
+  base.images = 16;
+  base.epoch_images = 8;
+  run_train(base);
+  TrainOptions tuned = small_run(ldy::testing::fresh_path("init_tuned").string());
+  tuned.init_from = base.out_dir;
+  tuned.network = tracker::NetworkSpec{};  // the paper's widths: replaced by the base run's
+  tuned.network.gray_input = true;
+  tuned.images = 16;
+  tuned.epoch_images = 8;
+  tuned.sampler.native_share = 0.1;
+  tuned.sampler.hard_negative_share = 0.1;
+  run_train(tuned);
+  const std::string state = ldy::testing::slurp(fs::path(tuned.out_dir) / "state.json");
+  EXPECT_NE(state.find("\"init_from_step\": 2"), std::string::npos) << state;
+  const json base_state = json::parse(ldy::testing::slurp(fs::path(base.out_dir) / "state.json"));
+  EXPECT_EQ(json::parse(state)["network"], base_state["network"]) << "the base run's network and anchors";
+  // Resuming must repeat the new sampler options.
+  TrainOptions changed = tuned;
+  changed.resume = true;
+  changed.images = 32;
+  changed.sampler.native_share = 0.05;
+  try {
+    run_train(changed);
+    FAIL() << "no error for a changed native share";
+  } catch (const std::runtime_error& e) {
+    EXPECT_NE(std::string(e.what()).find("identity.images"), std::string::npos) << e.what();
+  }
+  changed.images = 16;
+  try {
+    run_train(changed);
+    FAIL() << "no error for a changed native share";
+  } catch (const std::runtime_error& e) {
+    EXPECT_NE(std::string(e.what()).find("identity.native_share"), std::string::npos) << e.what();
+  }
+  // Colour input from a gray run is refused, naming its state.json.
+  TrainOptions colour = small_run(ldy::testing::fresh_path("init_colour").string());
+  colour.init_from = base.out_dir;
+  colour.network.gray_input = false;
+  try {
+    run_train(colour);
+    FAIL() << "no error for colour input from a gray run";
+  } catch (const std::runtime_error& e) {
+    EXPECT_NE(std::string(e.what()).find("state.json"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("gray"), std::string::npos) << e.what();
   }
 }
 
