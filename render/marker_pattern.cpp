@@ -8,23 +8,6 @@
 
 namespace ldy::render {
 
-namespace {
-
-// Spokes lie on four lines through the centre at 0, 45, 90 and 135 degrees.
-bool on_spoke(double x, double y) {
-  constexpr double kHalf = MarkerGeometry::kSpokeHalfWidth;
-  constexpr double kInvSqrt2 = 0.70710678118654752;
-  return std::abs(y) < kHalf || std::abs(x) < kHalf ||
-         std::abs(x - y) * kInvSqrt2 < kHalf || std::abs(x + y) * kInvSqrt2 < kHalf;
-}
-
-bool in_wedge(double x, double y) {
-  // The sector between 45 and 90 degrees: x > 0, y > x.
-  return x >= 0.0 && y > x;
-}
-
-}  // namespace
-
 double MarkerPattern::albedo(double x, double y) const {
   if (std::abs(x) > 0.5 || std::abs(y) > 0.5) return -1.0;
   if (tag_.cells > 0) {
@@ -33,18 +16,12 @@ double MarkerPattern::albedo(double x, double y) const {
     const int row = std::clamp(static_cast<int>((0.5 - y) * n), 0, n - 1);
     return tag_.white[static_cast<size_t>(row) * n + column] ? inks_.white : inks_.black;
   }
-  const double r2 = x * x + y * y;
-  constexpr double kC = MarkerGeometry::kCentreDiscRadius;
-  constexpr double kR = MarkerGeometry::kRingOuterRadius;
-  constexpr double kO = MarkerGeometry::kOuterDiscRadius;
-  const bool wedge = with_wedge_ && in_wedge(x, y);
-  if (r2 >= kO * kO) return wedge ? inks_.white : inks_.dark_grey;
-  // Zones inside the outer disc alternate white / black / white; the wedge inverts
-  // them and a spoke inverts whatever it crosses.
-  bool white = (r2 < kC * kC) || (r2 >= kR * kR);
-  if (wedge) white = !white;
-  if (on_spoke(x, y)) white = !white;
-  return white ? inks_.white : inks_.black;
+  switch (annotations::marker_ink(x, y, with_wedge_)) {
+    case annotations::MarkerInk::kWhite: return inks_.white;
+    case annotations::MarkerInk::kBlack: return inks_.black;
+    case annotations::MarkerInk::kDarkGrey: return inks_.dark_grey;
+  }
+  return inks_.black;
 }
 
 double MarkerPattern::filtered_albedo(double x, double y, double du_x, double du_y, double dv_x,

@@ -6,6 +6,8 @@
 #include <utility>
 #include <vector>
 
+#include "annotations/marker_geometry.h"
+
 namespace ldy::render {
 
 // A square fiducial printed on the sheet instead of the landing marker
@@ -24,16 +26,8 @@ struct MarkerInks {
   double dark_grey = 0.18;
 };
 
-// Geometry in units of the sheet width W; values from marker.md (+-0.01 W).
-struct MarkerGeometry {
-  static constexpr double kCentreDiscRadius = 0.10;
-  static constexpr double kRingOuterRadius = 0.28;
-  static constexpr double kOuterDiscRadius = 0.49;
-  static constexpr double kSpokeHalfWidth = 0.0075;
-  static constexpr double kWedgeStartDeg = 45.0;
-  static constexpr double kWedgeEndDeg = 90.0;
-  static constexpr double kDirectionDeg = 67.5;  // wedge bisector, marker frame
-};
+// Geometry in units of the sheet width W (annotations/marker_geometry.h).
+using MarkerGeometry = annotations::MarkerGeometry;
 
 class MarkerPattern {
  public:

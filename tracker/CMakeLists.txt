@@ -9,6 +9,7 @@ add_library(ldy_tracker
   frame_source.cpp
   marker_tracker.cpp
   ring_proposals.cpp
+  marker_fit.cpp
   overlay.cpp
   track_metrics.cpp
   baseline_trackers.cpp

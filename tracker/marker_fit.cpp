@@ -1,0 +1,388 @@
+#include "tracker/marker_fit.h"
+
+#include <algorithm>
+#include <cmath>
+#include <vector>
+
+#include <Eigen/Dense>
+#include <opencv2/imgproc.hpp>
+
+#include "annotations/marker_geometry.h"
+
+namespace ldy::tracker {
+
+namespace {
+
+using annotations::MarkerGeometry;
+using annotations::MarkerInk;
+
+constexpr double kPi = 3.14159265358979323846;
+constexpr double kDeg = kPi / 180.0;
+// Blur of a rendered or photographed edge before any of ours (pixel
+// footprint, lens, demosaicing), px.
+constexpr double kImageBlurPx = 0.6;
+
+// A float copy of part of the frame, blurred, with its gradients.
+struct Level {
+  cv::Mat image, gx, gy;  // CV_32F
+  double x0 = 0.0, y0 = 0.0;  // frame position of the patch's pixel (0, 0)
+
+  // Bilinear value (and gradient) at frame point (x, y); false off the patch.
+  bool sample(double x, double y, double* value, double* dx = nullptr, double* dy = nullptr) const {
+    x -= x0;
+    y -= y0;
+    if (!(x >= 0.0 && y >= 0.0 && x < image.cols - 1.0 && y < image.rows - 1.0)) return false;
+    const int ix = static_cast<int>(x), iy = static_cast<int>(y);
+    const float fx = static_cast<float>(x - ix), fy = static_cast<float>(y - iy);
+    auto at = [&](const cv::Mat& m) {
+      const float* r0 = m.ptr<float>(iy);
+      const float* r1 = m.ptr<float>(iy + 1);
+      return (r0[ix] * (1 - fx) + r0[ix + 1] * fx) * (1 - fy) + (r1[ix] * (1 - fx) + r1[ix + 1] * fx) * fy;
+    };
+    *value = at(image);
+    if (dx) *dx = at(gx), *dy = at(gy);
+    return true;
+  }
+};
+
+Level make_level(const cv::Mat& frame_float, const cv::Rect& roi, double sigma) {
+  Level level;
+  level.x0 = roi.x;
+  level.y0 = roi.y;
+  if (sigma > 0.25)
+    cv::GaussianBlur(frame_float(roi), level.image, cv::Size(0, 0), sigma, sigma, cv::BORDER_REPLICATE);
+  else
+    level.image = frame_float(roi).clone();
+  const cv::Mat kernel = (cv::Mat_<float>(1, 3) << -0.5f, 0.0f, 0.5f);
+  cv::filter2D(level.image, level.gx, CV_32F, kernel, cv::Point(-1, -1), 0.0, cv::BORDER_REPLICATE);
+  cv::filter2D(level.image, level.gy, CV_32F, kernel.t(), cv::Point(-1, -1), 0.0, cv::BORDER_REPLICATE);
+  return level;
+}
+
+// Sheet point (u, v), units of W, to the frame: centre, scale (px per W)
+// and rotation of the sheet's x axis (image angle, CCW as displayed).
+struct Pose {
+  double cx = 0.0, cy = 0.0, s = 0.0, theta = 0.0;  // theta in radians
+  Eigen::Vector2d at(double u, double v) const {
+    const double c = std::cos(theta), sn = std::sin(theta);
+    return {cx + s * (c * u - sn * v), cy - s * (sn * u + c * v)};
+  }
+};
+
+// A point of the sheet with its inks blurred to the image's blur: the shares
+// of white and of dark grey (the rest is black).
+struct ModelPoint {
+  double u, v, white, grey;
+};
+
+// A square grid over the sheet, `spacing` apart, `margin` inside its edges
+// (the blur reaches the unknown ground beyond them), each ink averaged over a
+// Gaussian of sigma (units of W) on 5 x 5 taps.
+std::vector<ModelPoint> model_points(double spacing, double margin, double sigma) {
+  std::vector<ModelPoint> points;
+  const int n = std::max(2, static_cast<int>(std::floor((1.0 - 2.0 * margin) / spacing)) + 1);
+  const double first = -0.5 * (n - 1) * spacing;
+  const double tap = 0.8 * sigma;
+  double weights[5], total = 0.0;
+  for (int k = 0; k < 5; ++k) total += weights[k] = std::exp(-0.5 * (k - 2) * (k - 2) * 0.64);
+  for (double& w : weights) w /= total;
+  points.reserve(static_cast<size_t>(n) * n);
+  for (int j = 0; j < n; ++j)
+    for (int i = 0; i < n; ++i) {
+      ModelPoint p{first + i * spacing, first + j * spacing, 0.0, 0.0};
+      for (int b = 0; b < 5; ++b)
+        for (int a = 0; a < 5; ++a) {
+          const double x = std::clamp(p.u + (a - 2) * tap, -0.5, 0.5), y = std::clamp(p.v + (b - 2) * tap, -0.5, 0.5);
+          const MarkerInk ink = annotations::marker_ink(x, y);
+          const double w = weights[a] * weights[b];
+          if (ink == MarkerInk::kWhite) p.white += w;
+          if (ink == MarkerInk::kDarkGrey) p.grey += w;
+        }
+      points.push_back(p);
+    }
+  return points;
+}
+
+// Gray = k0 + k1 white + k2 grey, by weighted least squares (k2 held near
+// the ink's share when no grey corner is sampled).
+Eigen::Vector3d fit_inks(const std::vector<ModelPoint>& points, const std::vector<double>& values,
+                         const std::vector<double>& weights, const std::vector<char>& valid) {
+  Eigen::Matrix3d A = Eigen::Matrix3d::Zero();
+  Eigen::Vector3d b = Eigen::Vector3d::Zero();
+  double count = 0.0;
+  for (size_t i = 0; i < points.size(); ++i) {
+    if (!valid[i]) continue;
+    const Eigen::Vector3d x(1.0, points[i].white, points[i].grey);
+    A += weights[i] * x * x.transpose();
+    b += weights[i] * values[i] * x;
+    count += weights[i];
+  }
+  // A weak prior: dark grey (0.18) sits at a sixth of the way from black
+  // (0.04) to white (0.85) in reflectance.
+  const double ridge = 1e-3 * std::max(1.0, count);
+  A(2, 2) += ridge;
+  A(2, 1) -= ridge / 6.0;
+  A(1, 2) -= ridge / 6.0;
+  A(1, 1) += ridge / 36.0;
+  return A.ldlt().solve(b);
+}
+
+struct FitState {
+  Pose pose;
+  Eigen::Vector3d inks = Eigen::Vector3d::Zero();
+  double robust_sigma = 0.0;
+  double ssd = 0.0;
+  int valid = 0;
+};
+
+// Samples the level at the pose; fits the inks; the residuals' SSD (each
+// clipped at 3 robust sigmas so that a cover or a shadow cannot dominate).
+FitState evaluate(const Level& level, const std::vector<ModelPoint>& points, const Pose& pose) {
+  FitState state;
+  state.pose = pose;
+  std::vector<double> values(points.size()), weights(points.size(), 1.0);
+  std::vector<char> valid(points.size(), 0);
+  for (size_t i = 0; i < points.size(); ++i) {
+    const Eigen::Vector2d x = pose.at(points[i].u, points[i].v);
+    valid[i] = level.sample(x.x(), x.y(), &values[i]);
+    state.valid += valid[i];
+  }
+  if (state.valid < 16) return state;
+  state.inks = fit_inks(points, values, weights, valid);
+  std::vector<double> residuals;
+  residuals.reserve(points.size());
+  for (size_t i = 0; i < points.size(); ++i)
+    if (valid[i])
+      residuals.push_back(values[i] - (state.inks(0) + state.inks(1) * points[i].white + state.inks(2) * points[i].grey));
+  std::vector<double> magnitudes(residuals.size());
+  for (size_t i = 0; i < residuals.size(); ++i) magnitudes[i] = std::abs(residuals[i]);
+  std::nth_element(magnitudes.begin(), magnitudes.begin() + magnitudes.size() / 2, magnitudes.end());
+  state.robust_sigma = std::max(0.5, 1.4826 * magnitudes[magnitudes.size() / 2]);
+  for (double r : residuals) state.ssd += std::min(r * r, 9.0 * state.robust_sigma * state.robust_sigma);
+  state.ssd /= residuals.size();
+  return state;
+}
+
+// Gauss-Newton on centre, scale and rotation with Huber weights; the inks
+// are solved linearly at every step.
+FitState refine(const Level& level, const std::vector<ModelPoint>& points, Pose pose, int iterations) {
+  const size_t n = points.size();
+  std::vector<double> values(n), gx(n), gy(n), weights(n, 1.0);
+  std::vector<char> valid(n);
+  Eigen::Vector3d inks = Eigen::Vector3d::Zero();
+  for (int it = 0; it < iterations; ++it) {
+    const double c = std::cos(pose.theta), sn = std::sin(pose.theta);
+    int count = 0;
+    for (size_t i = 0; i < n; ++i) {
+      const Eigen::Vector2d x = pose.at(points[i].u, points[i].v);
+      valid[i] = level.sample(x.x(), x.y(), &values[i], &gx[i], &gy[i]);
+      count += valid[i];
+    }
+    if (count < static_cast<int>(0.5 * n) || count < 16) break;
+    std::fill(weights.begin(), weights.end(), 1.0);
+    inks = fit_inks(points, values, weights, valid);
+    std::vector<double> residuals(n, 0.0), magnitudes;
+    magnitudes.reserve(n);
+    for (size_t i = 0; i < n; ++i) {
+      if (!valid[i]) continue;
+      residuals[i] = values[i] - (inks(0) + inks(1) * points[i].white + inks(2) * points[i].grey);
+      magnitudes.push_back(std::abs(residuals[i]));
+    }
+    std::nth_element(magnitudes.begin(), magnitudes.begin() + magnitudes.size() / 2, magnitudes.end());
+    const double sigma = std::max(0.5, 1.4826 * magnitudes[magnitudes.size() / 2]);
+    Eigen::Matrix4d H = Eigen::Matrix4d::Zero();
+    Eigen::Vector4d g = Eigen::Vector4d::Zero();
+    for (size_t i = 0; i < n; ++i) {
+      if (!valid[i]) continue;
+      const double a = std::abs(residuals[i]) / (1.5 * sigma);
+      const double w = a <= 1.0 ? 1.0 : 1.0 / a;  // Huber
+      const double u = points[i].u, v = points[i].v;
+      const double dxs = c * u - sn * v, dys = -(sn * u + c * v);
+      const Eigen::Vector4d J(gx[i], gy[i], gx[i] * dxs + gy[i] * dys,
+                              pose.s * (gx[i] * (-sn * u - c * v) + gy[i] * (-(c * u - sn * v))));
+      H += w * J * J.transpose();
+      g += w * residuals[i] * J;
+    }
+    H.diagonal() *= 1.0 + 1e-3;  // Levenberg-Marquardt damping
+    const Eigen::Vector4d step = -H.ldlt().solve(g);
+    if (!step.allFinite()) break;
+    // At most a tenth of the sheet or 6 degrees per step.
+    const double limit = 0.1 * pose.s;
+    pose.cx += std::clamp(step(0), -limit, limit);
+    pose.cy += std::clamp(step(1), -limit, limit);
+    pose.s += std::clamp(step(2), -limit, limit);
+    pose.theta += std::clamp(step(3), -6.0 * kDeg, 6.0 * kDeg);
+    if (std::hypot(step(0), step(1)) < 0.003 && std::abs(step(2)) < 0.003 && std::abs(step(3)) < 0.005 * kDeg) break;
+  }
+  return evaluate(level, points, pose);
+}
+
+// The rotation-free radial profile of the pattern (angular means, the wedge
+// taking an eighth of each zone): bright centre disc, dark ring, bright
+// outer disc. The score is the contrast of the frame's angular means on the
+// bright radii against the dark ones: off centre, or at the wrong scale,
+// samples fall into the other zones and the contrast drops.
+double radial_score(const Level& level, double cx, double cy, double s) {
+  static constexpr double kBright[] = {0.03, 0.06, 0.32, 0.36, 0.40, 0.44};
+  static constexpr double kDark[] = {0.13, 0.16, 0.19, 0.22, 0.25};
+  constexpr int kAngles = 16;
+  auto ring_mean = [&](double radius, double* mean) {
+    double sum = 0.0;
+    for (int j = 0; j < kAngles; ++j) {
+      const double a = (j + 0.5) * 2.0 * kPi / kAngles;  // between the spokes
+      double value = 0.0;
+      if (!level.sample(cx + radius * s * std::cos(a), cy - radius * s * std::sin(a), &value)) return false;
+      sum += value;
+    }
+    *mean = sum / kAngles;
+    return true;
+  };
+  double bright = 0.0, dark = 0.0, m = 0.0;
+  for (double r : kBright) {
+    if (!ring_mean(r, &m)) return -1e30;
+    bright += m / std::size(kBright);
+  }
+  for (double r : kDark) {
+    if (!ring_mean(r, &m)) return -1e30;
+    dark += m / std::size(kDark);
+  }
+  return bright - dark;
+}
+
+// The wedge: on the ring it is bright, on the outer disc dark; the profile
+// ring minus disc, summed over 45 degrees, peaks at the wedge's middle.
+double wedge_rotation(const Level& level, double cx, double cy, double s) {
+  constexpr int kSamples = 360;
+  std::vector<double> profile(kSamples, 0.0);
+  for (int i = 0; i < kSamples; ++i) {
+    const double a = i * kDeg;
+    double ring = 0.0, disc = 0.0;
+    level.sample(cx + 0.19 * s * std::cos(a), cy - 0.19 * s * std::sin(a), &ring);
+    level.sample(cx + 0.39 * s * std::cos(a), cy - 0.39 * s * std::sin(a), &disc);
+    profile[i] = ring - disc;
+  }
+  double window = 0.0;
+  for (int i = 0; i < 45; ++i) window += profile[i];
+  double best = window;
+  int best_start = 0;
+  for (int i = 1; i < kSamples; ++i) {
+    window += profile[(i + 44) % kSamples] - profile[i - 1];
+    if (window > best) best = window, best_start = i;
+  }
+  return (best_start + 22.0 - MarkerGeometry::kDirectionDeg) * kDeg;
+}
+
+double wrap_deg(double a) {
+  a = std::fmod(a, 360.0);
+  return a < 0.0 ? a + 360.0 : a;
+}
+
+}  // namespace
+
+MarkerFit fit_marker(const cv::Mat& gray, const std::array<double, 4>& box, const MarkerFitOptions& options) {
+  MarkerFit result;
+  const double bw = box[2] - box[0], bh = box[3] - box[1];
+  const double side = 0.5 * (bw + bh);
+  if (gray.empty() || gray.type() != CV_8U || !(std::min(bw, bh) >= options.min_box_px)) return result;
+  const double bcx = 0.5 * (box[0] + box[2]), bcy = 0.5 * (box[1] + box[3]);
+
+  // Blur levels, px: the search's, the coarse fit's and the fine fit's.
+  const double sigma_search = std::max(0.8, 0.06 * side);
+  const double half = 1.0 * side + 3.0 * sigma_search + 3.0;
+  const cv::Rect roi = cv::Rect(static_cast<int>(std::floor(bcx - half)), static_cast<int>(std::floor(bcy - half)),
+                                static_cast<int>(std::ceil(2 * half)) + 1, static_cast<int>(std::ceil(2 * half)) + 1) &
+                       cv::Rect(0, 0, gray.cols, gray.rows);
+  if (roi.width < 8 || roi.height < 8) return result;
+  cv::Mat patch;
+  gray(roi).convertTo(patch, CV_32F);
+  const cv::Rect local(0, 0, roi.width, roi.height);
+  auto level_at = [&](double sigma) {
+    Level level = make_level(patch, local, sigma);
+    level.x0 = roi.x;
+    level.y0 = roi.y;
+    return level;
+  };
+
+  // 1. Centre and scale: the best radial match around the box centre.
+  const Level search = level_at(sigma_search);
+  Pose pose;
+  double best = -1e30;
+  for (double scale : {0.70, 0.78, 0.86, 0.94, 1.02})
+    for (int j = -5; j <= 5; ++j)
+      for (int i = -5; i <= 5; ++i) {
+        const double cx = bcx + 0.05 * i * side, cy = bcy + 0.05 * j * side;
+        const double score = radial_score(search, cx, cy, scale * side);
+        if (score > best) best = score, pose.cx = cx, pose.cy = cy, pose.s = scale * side;
+      }
+  if (!(best >= options.min_contrast / 2)) return result;
+  // A finer grid around the best: a quarter of the step, and the scale.
+  {
+    const Pose around = pose;
+    for (double scale : {0.96, 1.0, 1.04})
+      for (int j = -3; j <= 3; ++j)
+        for (int i = -3; i <= 3; ++i) {
+          const double cx = around.cx + 0.0125 * i * side, cy = around.cy + 0.0125 * j * side;
+          const double score = radial_score(search, cx, cy, scale * around.s);
+          if (score > best) best = score, pose.cx = cx, pose.cy = cy, pose.s = scale * around.s;
+        }
+  }
+
+  // 2. Rotation from the wedge, 3. the fit, coarse then fine.
+  const double sigma_coarse = std::max(0.7, 0.03 * pose.s);
+  const Level coarse = level_at(sigma_coarse);
+  pose.theta = wedge_rotation(coarse, pose.cx, pose.cy, pose.s);
+  auto points_for = [&](double sigma_px, double spacing_px) {
+    const double blur = std::hypot(sigma_px, kImageBlurPx) / pose.s;  // units of W
+    return model_points(spacing_px / pose.s, std::max(0.01, 2.5 * blur), blur);
+  };
+  const double coarse_spacing = std::max(1.0, pose.s / 32.0);
+  FitState fit = refine(coarse, points_for(sigma_coarse, coarse_spacing), pose, options.iterations);
+  const double fine_spacing = std::max(1.0, fit.pose.s / 56.0);
+  const double sigma_fine = std::max(0.6, 0.45 * fine_spacing);
+  const Level fine = level_at(sigma_fine);
+  std::vector<ModelPoint> points = points_for(sigma_fine, fine_spacing);
+  fit = refine(fine, points, fit.pose, options.iterations);
+  if (fit.valid < 16) return result;
+
+  // 4. The pattern turned by each other multiple of 45 degrees. Should one fit
+  // better, the wedge was taken at the wrong place: fit again from there.
+  auto turned = [&](const FitState& f, int k) {
+    Pose p = f.pose;
+    p.theta += k * 45.0 * kDeg;
+    return evaluate(fine, points, p);
+  };
+  double second = 1e300;
+  int best_turn = 0;
+  for (int k = 1; k < 8; ++k) {
+    const FitState t = turned(fit, k);
+    if (t.valid < fit.valid / 2) continue;
+    if (t.ssd < fit.ssd && t.ssd < second) best_turn = k;
+    second = std::min(second, t.ssd);
+  }
+  if (best_turn != 0) {
+    Pose p = fit.pose;
+    p.theta += best_turn * 45.0 * kDeg;
+    fit = refine(fine, points, p, options.iterations);
+    second = 1e300;
+    for (int k = 1; k < 8; ++k) {
+      const FitState t = turned(fit, k);
+      if (t.valid >= fit.valid / 2) second = std::min(second, t.ssd);
+    }
+  }
+
+  result.center_px = {fit.pose.cx, fit.pose.cy};
+  result.width_px = fit.pose.s;
+  result.rotation_deg = wrap_deg(fit.pose.theta / kDeg);
+  result.contrast = fit.inks(1);
+  result.relative_residual = std::sqrt(fit.ssd) / std::max(1e-9, std::abs(fit.inks(1)));
+  result.direction_confidence = second < 1e300 ? std::clamp(1.0 - fit.ssd / second, 0.0, 1.0) : 0.0;
+  const bool plausible = std::hypot(fit.pose.cx - bcx, fit.pose.cy - bcy) <= 0.4 * side &&
+                         fit.pose.s >= 0.45 * side && fit.pose.s <= 1.4 * side;
+  result.found = plausible && result.contrast >= options.min_contrast &&
+                 result.relative_residual <= options.max_relative_residual;
+  if (result.found && result.direction_confidence >= options.min_direction_confidence)
+    result.direction_deg = wrap_deg(result.rotation_deg + MarkerGeometry::kDirectionDeg);
+  return result;
+}
+
+}  // namespace ldy::tracker

@@ -1,0 +1,50 @@
+// The marker's centre, scale and rotation from a detected box of any size
+// from about 12 px up: the known pattern (annotations/marker_geometry.h) fitted
+// to the pixels at sub-pixel positions, made for resolutions where Profile
+// Checker v2's thresholds and morphology (tuned for 150 px boxes) fail.
+//
+// 1. Centre and scale: a search around the box for the best match of the
+//    pattern's rotation-free radial profile (bright centre disc, dark ring,
+//    bright outer disc), on an image blurred to a few percent of the box.
+// 2. Rotation: the direction wedge inverts the ring and the outer disc over
+//    45 degrees; the circular profile (ring minus outer disc) peaks there.
+// 3. Gauss-Newton on the whole pattern (the three inks blurred to the image's
+//    blur, gain and offset of each solved linearly, Huber weights against
+//    clutter and covers): centre, scale and rotation, coarse then fine blur.
+// 4. Direction confidence: the fitted pattern against itself turned by each
+//    other multiple of 45 degrees (where the rings and spokes match again and
+//    only the wedge does not); 1 - best / second-best residual. A decoy (no
+//    wedge) scores near 0, and a heading 180 degrees off is never the best.
+#pragma once
+
+#include <array>
+#include <optional>
+
+#include <opencv2/core.hpp>
+
+namespace ldy::tracker {
+
+struct MarkerFitOptions {
+  double min_box_px = 12.0;                // smaller boxes are not fitted
+  double min_contrast = 12.0;              // fitted white minus black, gray levels
+  double max_relative_residual = 0.35;     // robust RMS residual / contrast
+  double min_direction_confidence = 0.3;   // a direction below it is not reported
+  int iterations = 10;                     // Gauss-Newton steps per blur level
+};
+
+struct MarkerFit {
+  bool found = false;
+  std::array<double, 2> center_px{};       // OpenCV pixel centres
+  double width_px = 0.0;                   // the sheet's width W
+  double rotation_deg = 0.0;               // the sheet's x axis, image angle (CCW as displayed)
+  std::optional<double> direction_deg;     // the wedge bisector, image angle; unknown below confidence
+  double direction_confidence = 0.0;       // 0..1
+  double contrast = 0.0;                   // white minus black, gray levels
+  double relative_residual = 0.0;          // robust RMS residual / contrast
+};
+
+// `gray` is the 8-bit frame (the mean of R, G and B); `box` the detected box
+// (x0, y0, x1, y1, pixel centres). Pixels off the frame are not used.
+MarkerFit fit_marker(const cv::Mat& gray, const std::array<double, 4>& box, const MarkerFitOptions& options = {});
+
+}  // namespace ldy::tracker
