@@ -96,6 +96,22 @@ double GroupMetrics::direction_unknown_share() const {
 }
 
 nlohmann::json GroupMetrics::to_json() const {
+  auto bands_json = [this] {
+    nlohmann::json all = nlohmann::json::array();
+    for (const WidthBand& b : bands)
+      all.push_back({{"band_px", b.name()},
+                     {"cle_px",
+                      {{"count", b.center_errors_px.size()},
+                       {"mean", number_or_null(mean_of(b.center_errors_px))},
+                       {"median", number_or_null(median_of(b.center_errors_px))}}},
+                     {"pde_deg",
+                      {{"count", b.direction_errors_deg.size()},
+                       {"mean", number_or_null(mean_of(b.direction_errors_deg))},
+                       {"median", number_or_null(median_of(b.direction_errors_deg))},
+                       {"known_share", number_or_null(b.direction_known_share())},
+                       {"above_20_deg", b.direction_errors_above(20.0)}}}});
+    return all;
+  };
   nlohmann::json pr = nlohmann::json::array();
   for (size_t t = 0; t < iou_thresholds().size(); ++t)
     pr.push_back({{"iou", iou_thresholds()[t]},
@@ -119,7 +135,28 @@ nlohmann::json GroupMetrics::to_json() const {
             {"std", number_or_null(stddev_of(direction_errors_deg))},
             {"median", number_or_null(median_of(direction_errors_deg))},
             {"unknown_share", number_or_null(direction_unknown_share())}}},
-          {"fps", number_or_null(fps)}};
+          {"fps", number_or_null(fps)},
+          {"by_marker_width", bands_json()}};
+}
+
+const std::vector<std::pair<double, double>>& width_bands() {
+  static const std::vector<std::pair<double, double>> bands = {
+      {0, 7}, {7, 20}, {20, 40}, {40, 80}, {80, 150}, {150, std::numeric_limits<double>::infinity()}};
+  return bands;
+}
+
+std::string WidthBand::name() const {
+  auto whole = [](double v) { return std::to_string(static_cast<int>(v)); };
+  return std::isinf(max_px) ? whole(min_px) + "+" : whole(min_px) + "-" + whole(max_px);
+}
+
+double WidthBand::direction_known_share() const {
+  return direction_asked ? static_cast<double>(direction_errors_deg.size()) / direction_asked : kNaN;
+}
+
+int WidthBand::direction_errors_above(double deg) const {
+  return static_cast<int>(std::count_if(direction_errors_deg.begin(), direction_errors_deg.end(),
+                                        [&](double e) { return e > deg; }));
 }
 
 std::vector<std::string> groups_of(const annotations::FrameRecord& truth) {
@@ -157,9 +194,15 @@ MethodMetrics evaluate(const std::string& name, const std::vector<annotations::F
     const double overlap = p && p->record.bbox_px && visible ? tracker::box_iou(*p->record.bbox_px, *t.bbox_px) : 0.0;
     for (const std::string& group : groups_of(t)) {
       GroupMetrics& g = metrics.groups[group];
-      if (g.true_positives.empty())
+      if (g.true_positives.empty()) {
         g.true_positives.assign(thresholds, 0), g.false_positives.assign(thresholds, 0),
             g.false_negatives.assign(thresholds, 0);
+        for (const auto& [lo, hi] : width_bands()) {
+          WidthBand band;
+          band.min_px = lo, band.max_px = hi;
+          g.bands.push_back(band);
+        }
+      }
       ++g.frames;
       if (p && p->frame_ms) g.frame_ms.push_back(*p->frame_ms);
       const bool has_box = p && p->record.bbox_px;
@@ -183,10 +226,23 @@ MethodMetrics evaluate(const std::string& name, const std::vector<annotations::F
                                                 (*p->record.center_px)[1] - (*t.center_px)[1]));
         g.center_error_altitudes_m.push_back(t.altitude_m.value_or(kNaN));
       }
+      WidthBand* band = nullptr;
+      if (t.marker_width_px)
+        for (WidthBand& b : g.bands)
+          if (*t.marker_width_px >= b.min_px && *t.marker_width_px < b.max_px) band = &b;
+      if (p && p->record.center_px && t.center_px) {
+        const double e = std::hypot((*p->record.center_px)[0] - (*t.center_px)[0],
+                                    (*p->record.center_px)[1] - (*t.center_px)[1]);
+        if (band) band->center_errors_px.push_back(e);
+      }
       if (p && p->record.center_px && t.direction_deg) {
         ++g.direction_asked;
-        if (p->record.direction_deg)
-          g.direction_errors_deg.push_back(tracker::wrapped_angle_difference_deg(*p->record.direction_deg, *t.direction_deg));
+        if (band) ++band->direction_asked;
+        if (p->record.direction_deg) {
+          const double e = tracker::wrapped_angle_difference_deg(*p->record.direction_deg, *t.direction_deg);
+          g.direction_errors_deg.push_back(e);
+          if (band) band->direction_errors_deg.push_back(e);
+        }
       }
     }
   }

@@ -34,6 +34,19 @@ struct Prediction {
 // the field; so does an image listed twice.
 std::vector<Prediction> read_predictions(const std::string& path);
 
+// Centre and direction by the true marker width, px: [0, 7), [7, 20),
+// [20, 40), [40, 80), [80, 150), [150, inf).
+struct WidthBand {
+  double min_px = 0.0, max_px = 0.0;
+  std::vector<double> center_errors_px;      // frames with a visible marker and an output centre
+  std::vector<double> direction_errors_deg;  // frames with both directions
+  int direction_asked = 0;                   // frames with a true direction and an output centre
+  std::string name() const;                  // "7-20", "150+"
+  double direction_known_share() const;
+  int direction_errors_above(double deg) const;
+};
+const std::vector<std::pair<double, double>>& width_bands();
+
 struct GroupMetrics {
   int frames = 0;
   int marker_frames = 0;                 // frames whose marker is visible
@@ -44,6 +57,7 @@ struct GroupMetrics {
   int direction_asked = 0;               // frames with a true direction and an output centre
   std::vector<double> frame_ms;          // per frame, when the predictions carry timing
   std::vector<std::pair<double, bool>> found_by_altitude;  // (altitude, IoU > 0.5) per marker frame
+  std::vector<WidthBand> bands;          // one per width_bands(), by the truth's marker_width_px
 
   double precision(size_t threshold) const;
   double recall(size_t threshold) const;

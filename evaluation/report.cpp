@@ -104,6 +104,18 @@ std::string write_report(const std::string& out_dir, const std::string& data_dir
       md += "| " + m.name + " | " + std::to_string(gm->direction_errors_deg.size()) + " | " +
             fmt(mean_of(gm->direction_errors_deg), "%.2f") + " | " + fmt(median_of(gm->direction_errors_deg), "%.2f") +
             " | " + fmt(100.0 * gm->direction_unknown_share(), "%.0f %%") + " |\n";
+  md += "\n## Centre and direction by marker width (all frames)\n\n| method | width, px | frames | CLE mean | CLE median "
+        "| direction known | PDE mean | PDE median | PDE > 20° |\n|---|---|---|---|---|---|---|---|---|\n";
+  for (const auto& m : methods)
+    if (const GroupMetrics* gm = group(m, "all"))
+      for (const WidthBand& b : gm->bands) {
+        if (b.center_errors_px.empty() && b.direction_asked == 0) continue;
+        md += "| " + m.name + " | " + b.name() + " | " + std::to_string(b.center_errors_px.size()) + " | " +
+              fmt(mean_of(b.center_errors_px), "%.2f") + " | " + fmt(median_of(b.center_errors_px), "%.2f") + " | " +
+              fmt(100.0 * b.direction_known_share(), "%.0f %%") + " | " + fmt(mean_of(b.direction_errors_deg), "%.2f") +
+              " | " + fmt(median_of(b.direction_errors_deg), "%.2f") + " | " +
+              std::to_string(b.direction_errors_above(20.0)) + " |\n";
+      }
   md += "\n## Speed on these frames, this machine (Table 9)\n\n| method | frames/s (read + track) |\n|---|---|\n";
   for (const auto& m : methods)
     if (const GroupMetrics* gm = group(m, "all"))

@@ -74,4 +74,74 @@ double MarkerKalman::centre_sigma_px() const {
   return std::sqrt(std::max(0.0, solver.eigenvalues().maxCoeff()));
 }
 
+namespace {
+
+// a - b on the circle, in (-180, 180].
+double angle_minus_deg(double a, double b) {
+  double d = std::fmod(a - b, 360.0);
+  if (d > 180.0) d -= 360.0;
+  if (d <= -180.0) d += 360.0;
+  return d;
+}
+
+}  // namespace
+
+void HeadingKalman::reset() {
+  initialised_ = false;
+  rejected_.clear();
+}
+
+void HeadingKalman::predict(double dt) {
+  if (!initialised_) return;
+  dt = std::max(dt, 0.0);
+  Eigen::Matrix2d F = Eigen::Matrix2d::Identity();
+  F(0, 1) = dt;
+  const double q = options_.accel_deg_s2 * options_.accel_deg_s2;
+  Eigen::Matrix2d Q;
+  Q << dt * dt * dt * dt / 4 * q, dt * dt * dt / 2 * q, dt * dt * dt / 2 * q, dt * dt * q;
+  state_ = F * state_;
+  covariance_ = F * covariance_ * F.transpose() + Q;
+}
+
+bool HeadingKalman::update(double heading_deg, double noise_deg) {
+  const double r = noise_deg * noise_deg;
+  auto start = [&](double at) {
+    state_ << at, 0.0;
+    covariance_ << r, 0.0, 0.0, options_.initial_rate_deg_s * options_.initial_rate_deg_s;
+    initialised_ = true;
+    rejected_.clear();
+  };
+  if (!initialised_) {
+    start(heading_deg);
+    return true;
+  }
+  const double innovation = angle_minus_deg(heading_deg, state_(0));
+  const double s = covariance_(0, 0) + r;
+  const double gate = std::clamp(std::sqrt(options_.gate_chi2 * s), options_.gate_min_deg, options_.gate_max_deg);
+  if (std::abs(innovation) > gate) {
+    rejected_.push_back(heading_deg);
+    const bool agree = std::all_of(rejected_.begin(), rejected_.end(), [&](double h) {
+      return std::abs(angle_minus_deg(h, heading_deg)) <= options_.restart_agree_deg;
+    });
+    if (!agree) rejected_ = {heading_deg};
+    if (static_cast<int>(rejected_.size()) < options_.restart_after) return false;
+    start(heading_deg);
+    return true;
+  }
+  rejected_.clear();
+  const Eigen::Vector2d K = covariance_.col(0) / s;
+  state_ += K * innovation;
+  const Eigen::Matrix2d I_KH = Eigen::Matrix2d::Identity() - K * Eigen::RowVector2d(1.0, 0.0);
+  covariance_ = I_KH * covariance_ * I_KH.transpose() + K * r * K.transpose();
+  state_(0) = angle_minus_deg(state_(0), 0.0);
+  return true;
+}
+
+double HeadingKalman::heading_deg() const {
+  const double a = std::fmod(state_(0), 360.0);
+  return a < 0.0 ? a + 360.0 : a;
+}
+
+double HeadingKalman::sigma_deg() const { return std::sqrt(std::max(0.0, covariance_(0, 0))); }
+
 }  // namespace ldy::tracker

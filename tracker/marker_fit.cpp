@@ -277,7 +277,23 @@ double wrap_deg(double a) {
   return a < 0.0 ? a + 360.0 : a;
 }
 
+double search_sigma_px(double side) { return std::max(0.8, 0.06 * side); }
+
 }  // namespace
+
+cv::Rect marker_fit_region(const std::array<double, 4>& box, const cv::Size& frame) {
+  // The search reaches a quarter of the box from its centre, the pattern's
+  // corners 0.72 of it beyond, and the blur three sigmas further.
+  const double side = 0.5 * ((box[2] - box[0]) + (box[3] - box[1]));
+  const double half = 1.0 * side + 3.0 * search_sigma_px(side) + 3.0;
+  const double cx = 0.5 * (box[0] + box[2]), cy = 0.5 * (box[1] + box[3]);
+  if (!(std::isfinite(half) && std::isfinite(cx) && std::isfinite(cy)) || std::abs(cx) > 1e6 || std::abs(cy) > 1e6 ||
+      half > 1e6)
+    return {};
+  return cv::Rect(static_cast<int>(std::floor(cx - half)), static_cast<int>(std::floor(cy - half)),
+                  static_cast<int>(std::ceil(2 * half)) + 1, static_cast<int>(std::ceil(2 * half)) + 1) &
+         cv::Rect(0, 0, frame.width, frame.height);
+}
 
 MarkerFit fit_marker(const cv::Mat& gray, const std::array<double, 4>& box, const MarkerFitOptions& options) {
   MarkerFit result;
@@ -287,11 +303,8 @@ MarkerFit fit_marker(const cv::Mat& gray, const std::array<double, 4>& box, cons
   const double bcx = 0.5 * (box[0] + box[2]), bcy = 0.5 * (box[1] + box[3]);
 
   // Blur levels, px: the search's, the coarse fit's and the fine fit's.
-  const double sigma_search = std::max(0.8, 0.06 * side);
-  const double half = 1.0 * side + 3.0 * sigma_search + 3.0;
-  const cv::Rect roi = cv::Rect(static_cast<int>(std::floor(bcx - half)), static_cast<int>(std::floor(bcy - half)),
-                                static_cast<int>(std::ceil(2 * half)) + 1, static_cast<int>(std::ceil(2 * half)) + 1) &
-                       cv::Rect(0, 0, gray.cols, gray.rows);
+  const double sigma_search = search_sigma_px(side);
+  const cv::Rect roi = marker_fit_region(box, gray.size());
   if (roi.width < 8 || roi.height < 8) return result;
   cv::Mat patch;
   gray(roi).convertTo(patch, CV_32F);

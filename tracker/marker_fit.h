@@ -43,6 +43,9 @@ struct MarkerFit {
   double relative_residual = 0.0;          // robust RMS residual / contrast
 };
 
+// The part of the frame fit_marker reads for a box (clipped to `frame`).
+cv::Rect marker_fit_region(const std::array<double, 4>& box, const cv::Size& frame);
+
 // `gray` is the 8-bit frame (the mean of R, G and B); `box` the detected box
 // (x0, y0, x1, y1, pixel centres). Pixels off the frame are not used.
 MarkerFit fit_marker(const cv::Mat& gray, const std::array<double, 4>& box, const MarkerFitOptions& options = {});

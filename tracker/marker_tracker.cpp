@@ -40,10 +40,11 @@ const char* to_string(TrackState state) {
 }
 
 MarkerTracker::MarkerTracker(Detector& detector, TrackerOptions options)
-    : detector_(detector), options_(options), kalman_(options.kalman) {}
+    : detector_(detector), options_(options), kalman_(options.kalman), heading_(options.heading) {}
 
 void MarkerTracker::reset() {
   kalman_.reset();
+  heading_.reset();
   last_time_s_.reset();
   predicted_frames_ = 0;
   proposal_misses_ = 0;
@@ -58,6 +59,7 @@ TrackResult MarkerTracker::process(const cv::Mat& bgr, double time_s) {
   const double dt = last_time_s_ ? time_s - *last_time_s_ : 0.0;
   last_time_s_ = time_s;
   if (kalman_.initialised()) kalman_.predict(dt);
+  heading_.predict(dt);
   result.times.kalman_ms += ms_since(t);
 
   // Where to look: a crop around the prediction while a track is held.
@@ -205,7 +207,10 @@ TrackResult MarkerTracker::process(const cv::Mat& bgr, double time_s) {
   result.times.detect_ms = ms_since(t);
   const ImageDetection* chosen = chosen_detection ? &*chosen_detection : nullptr;
 
-  if (chosen && searching && !options_.full_frame_every_frame) kalman_.reset();  // a fresh start where it was found
+  if (chosen && searching && !options_.full_frame_every_frame) {
+    kalman_.reset();  // a fresh start where it was found
+    heading_.reset();
+  }
   if (chosen) {
     const auto& b = chosen->bbox_px;
     Eigen::Vector2d centre((b[0] + b[2]) / 2, (b[1] + b[3]) / 2);
@@ -213,6 +218,8 @@ TrackResult MarkerTracker::process(const cv::Mat& bgr, double time_s) {
     double noise = options_.kalman.measurement_px + 0.05 * size;
     result.confidence = chosen->confidence;
     const bool large = (b[2] - b[0]) >= options_.large_box_px && (b[3] - b[1]) >= options_.large_box_px;
+    std::optional<double> measured_direction;
+    double direction_noise_deg = 0.0;
     if (large && options_.checker != CheckerMode::kNone) {
       t = Clock::now();
       const double margin = 0.15 * std::max(b[2] - b[0], b[3] - b[1]);
@@ -233,8 +240,34 @@ TrackResult MarkerTracker::process(const cv::Mat& bgr, double time_s) {
         centre = {profile.center_px[0], profile.center_px[1]};
         noise = options_.checker == CheckerMode::kV2 ? options_.kalman.refined_measurement_px : noise;
         result.refined = true;
-        result.direction_deg = profile.direction_deg;
-        result.direction_confidence = profile.direction_deg ? profile.direction_confidence : 0.0;
+        measured_direction = profile.direction_deg;
+        direction_noise_deg = 1.5;
+      }
+    } else if (options_.checker == CheckerMode::kV2 && options_.fit_small_markers &&
+               std::min(b[2] - b[0], b[3] - b[1]) >= options_.fit.min_box_px) {
+      t = Clock::now();
+      const cv::Mat& gray = gray_mean(bgr, marker_fit_region(b, bgr.size()), gray_);
+      result.times.preprocess_ms += ms_since(t);
+      t = Clock::now();
+      const MarkerFit fit = fit_marker(gray, b, options_.fit);
+      result.times.profile_ms = ms_since(t);
+      const bool plausible = fit.found && std::hypot(fit.center_px[0] - centre.x(), fit.center_px[1] - centre.y()) <
+                                              0.25 * std::max(b[2] - b[0], b[3] - b[1]);
+      if (plausible) {
+        centre = {fit.center_px[0], fit.center_px[1]};
+        noise = options_.fit_centre_noise_px;
+        result.refined = true;
+        measured_direction = fit.direction_deg;
+        // Measured on rendered markers: about 1 degree at 20 px, 0.1 at 100.
+        direction_noise_deg = (0.5 + 20.0 / fit.width_px) / std::max(0.3, fit.direction_confidence);
+      }
+    }
+    if (measured_direction) {
+      if (heading_.update(*measured_direction, direction_noise_deg)) {
+        result.direction_measured = true;
+        last_heading_frame_ = frame_index_;
+      } else {
+        result.direction_gated = true;
       }
     }
     t = Clock::now();
@@ -259,8 +292,14 @@ TrackResult MarkerTracker::process(const cv::Mat& bgr, double time_s) {
     result.bbox_px = std::array<double, 4>{c.x() - half, c.y() - half, c.x() + half, c.y() + half};
   } else {
     kalman_.reset();
+    heading_.reset();
     predicted_frames_ = 0;
     result.state = TrackState::kLost;
+  }
+  if (result.state != TrackState::kLost && heading_.initialised() &&
+      frame_index_ - last_heading_frame_ <= options_.heading_hold_frames) {
+    result.direction_deg = heading_.heading_deg();
+    result.direction_confidence = std::clamp(1.0 - heading_.sigma_deg() / 20.0, 0.0, 1.0);
   }
   ++frame_index_;
   result.times.total_ms = ms_since(start);

@@ -1,5 +1,7 @@
 // The integrated tracker of Nguyen et al. 2018, Figure 1: lightDenseYOLO,
-// Profile Checker v2 on large boxes, and a Kalman filter, made fast enough
+// Profile Checker v2 on large boxes (and the pattern fit of
+// tracker/marker_fit.h on smaller ones), and Kalman filters on the centre and
+// on the heading, made fast enough
 // for 30 fps on two cores by the Kalman prediction: while a track is held,
 // the detector runs on a crop around the predicted marker at native
 // resolution (a small input); the full frame, resized to 320 x 320 as in the
@@ -17,6 +19,7 @@
 
 #include "tracker/detector.h"
 #include "tracker/kalman.h"
+#include "tracker/marker_fit.h"
 #include "tracker/ring_proposals.h"
 
 namespace ldy::tracker {
@@ -57,6 +60,13 @@ struct TrackerOptions {
   int max_predicted_frames = 30;    // then the track is lost (1 s at 30 fps)
   int search_after_frames = 5;      // predicted this long: search the full frame again (and restart there)
   double large_box_px = 150.0;      // boxes at least this wide and high go through the Profile Checker
+  // Smaller boxes (from fit.min_box_px) get the pattern fit (tracker/marker_fit.h)
+  // in the ldy mode (Profile Checker v2): a sub-pixel centre and a heading.
+  bool fit_small_markers = true;
+  MarkerFitOptions fit;
+  double fit_centre_noise_px = 0.3;   // Kalman noise of a fitted centre
+  HeadingOptions heading;
+  int heading_hold_frames = 15;       // report the filtered heading this long after its last measurement
   bool full_frame_every_frame = false;  // the paper's plain pipeline: no crops (for comparison)
   KalmanOptions kalman;
 };
@@ -71,12 +81,14 @@ struct StageTimes {
 struct TrackResult {
   TrackState state = TrackState::kLost;
   std::optional<std::array<double, 2>> center_px;
-  std::optional<double> direction_deg;   // null when unknown (small boxes, predicted frames)
-  double direction_confidence = 0.0;
+  std::optional<double> direction_deg;   // the filtered heading; null when unknown
+  double direction_confidence = 0.0;     // 0..1, from the heading filter's uncertainty
+  bool direction_measured = false;       // this frame's direction measurement was accepted
+  bool direction_gated = false;          // ... was rejected by the heading filter's gate
   std::optional<std::array<double, 4>> bbox_px;
   double confidence = 0.0;               // the detection's; 0 when predicted or lost
   bool used_full_frame = false;
-  bool refined = false;                  // the Profile Checker measured the centre
+  bool refined = false;                  // the Profile Checker or the pattern fit measured the centre
   StageTimes times;
 };
 
@@ -93,6 +105,8 @@ class MarkerTracker {
   Detector& detector_;
   TrackerOptions options_;
   MarkerKalman kalman_;
+  HeadingKalman heading_;
+  int last_heading_frame_ = -1000000;
   std::optional<double> last_time_s_;
   int predicted_frames_ = 0;
   int frame_index_ = 0;

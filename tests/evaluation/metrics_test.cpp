@@ -95,6 +95,53 @@ TEST(Eval, KnownPerturbationsGiveTheExpectedNumbers) {
   EXPECT_NEAR(all.direction_unknown_share(), 1.0 / 7.0, 1e-12);
 }
 
+// Frames of 10, 30, 60, 100 and 200 px markers: each lands in its band with
+// its own centre and direction errors, and a flipped heading counts above 20.
+TEST(Eval, CentreAndDirectionByMarkerWidth) {
+  std::vector<annotations::FrameRecord> truth;
+  std::vector<Prediction> predictions;
+  const double widths[] = {10, 30, 60, 100, 200, 200};
+  for (int i = 0; i < 6; ++i) {
+    annotations::FrameRecord t;
+    t.image = "w" + std::to_string(i) + ".jpg";
+    t.frame = i;
+    const double w = widths[i];
+    t.center_px = std::array<double, 2>{300, 300};
+    t.bbox_px = std::array<double, 4>{300 - w / 2, 300 - w / 2, 300 + w / 2, 300 + w / 2};
+    t.marker_width_px = w;
+    t.direction_deg = 10.0;
+    t.visible_fraction = 1.0;
+    truth.push_back(t);
+    annotations::FrameRecord p = t;
+    p.center_px = std::array<double, 2>{300 + 0.1 * (i + 1), 300};  // 0.1, 0.2, ... px off
+    if (i == 1) p.direction_deg.reset();                                // 30 px: no direction
+    if (i == 5) p.direction_deg = 190.0;                                // a flip
+    predictions.push_back({p, 10.0, "m"});
+  }
+  const GroupMetrics all = evaluate("m", truth, predictions, false, "m.jsonl").groups.at("all");
+  ASSERT_EQ(all.bands.size(), width_bands().size());
+  auto band = [&](const std::string& name) -> const WidthBand& {
+    for (const WidthBand& b : all.bands)
+      if (b.name() == name) return b;
+    throw std::runtime_error("no band " + name);
+  };
+  EXPECT_TRUE(band("0-7").center_errors_px.empty());
+  ASSERT_EQ(band("7-20").center_errors_px.size(), 1u);
+  EXPECT_NEAR(band("7-20").center_errors_px[0], 0.1, 1e-9);
+  EXPECT_NEAR(band("20-40").center_errors_px[0], 0.2, 1e-9);
+  EXPECT_DOUBLE_EQ(band("20-40").direction_known_share(), 0.0);
+  EXPECT_NEAR(band("40-80").center_errors_px[0], 0.3, 1e-9);
+  EXPECT_NEAR(band("80-150").center_errors_px[0], 0.4, 1e-9);
+  ASSERT_EQ(band("150+").center_errors_px.size(), 2u);
+  EXPECT_DOUBLE_EQ(band("150+").direction_known_share(), 1.0);
+  EXPECT_EQ(band("150+").direction_errors_above(20.0), 1);
+  EXPECT_EQ(band("80-150").direction_errors_above(20.0), 0);
+  const auto json = all.to_json();
+  ASSERT_EQ(json["by_marker_width"].size(), 6u);
+  EXPECT_EQ(json["by_marker_width"][5]["band_px"], "150+");
+  EXPECT_EQ(json["by_marker_width"][5]["pde_deg"]["above_20_deg"], 1);
+}
+
 TEST(Eval, MissingFramesAreAnErrorOrMissesWhenAsked) {
   const auto truth = truth_frames();
   auto predictions = as_predictions(truth);

@@ -2,6 +2,8 @@
 // its gate separates the marker from a target elsewhere.
 #include "tracker/kalman.h"
 
+#include <cmath>
+
 #include <gtest/gtest.h>
 
 namespace ldy::tracker {
@@ -52,6 +54,56 @@ TEST(Kalman, TheFrameRateMatters) {
   };
   EXPECT_LT((track(30) - track(10)).norm(), 2.0);
   EXPECT_NEAR(track(30).x(), 100 + 50 * 1.5, 2.0);
+}
+
+// The heading filter: one measurement turned by 180 degrees (the wedge found
+// on the wrong side) is rejected and the heading does not move; four that
+// agree mean the filter was wrong, and it restarts there.
+TEST(HeadingKalman, AFlippedMeasurementIsGatedOut) {
+  HeadingKalman filter;
+  for (int i = 0; i < 30; ++i) {
+    filter.predict(1.0 / 30);
+    EXPECT_TRUE(filter.update(40.0 + (i % 3 - 1) * 0.8, 1.0));
+  }
+  EXPECT_NEAR(filter.heading_deg(), 40.0, 0.5);
+  filter.predict(1.0 / 30);
+  EXPECT_FALSE(filter.update(220.0, 1.0)) << "the flip must be rejected";
+  EXPECT_NEAR(filter.heading_deg(), 40.0, 0.5);
+  filter.predict(1.0 / 30);
+  EXPECT_TRUE(filter.update(40.3, 1.0)) << "and the next true one accepted";
+  // Three flips in a row are still rejected; the fourth restarts the filter.
+  for (int i = 0; i < 3; ++i) {
+    filter.predict(1.0 / 30);
+    EXPECT_FALSE(filter.update(221.0, 1.0)) << i;
+  }
+  filter.predict(1.0 / 30);
+  EXPECT_TRUE(filter.update(221.0, 1.0));
+  EXPECT_NEAR(filter.heading_deg(), 221.0, 1e-9);
+  // Rejected measurements that disagree with each other restart nothing.
+  HeadingKalman other;
+  other.update(10.0, 1.0);
+  for (double wrong : {100.0, 200.0, 300.0, 150.0, 250.0}) {
+    other.predict(1.0 / 30);
+    EXPECT_FALSE(other.update(wrong, 1.0)) << wrong;
+  }
+  EXPECT_NEAR(other.heading_deg(), 10.0, 0.5);
+}
+
+TEST(HeadingKalman, TurnsThroughNorthWithoutAJump) {
+  // A steady turn of 30 degrees a second from 350 through 0 to 20.
+  HeadingKalman filter;
+  double worst = 0.0;
+  for (int i = 0; i <= 30; ++i) {
+    filter.predict(1.0 / 30);
+    const double truth = std::fmod(350.0 + i + 360.0, 360.0);
+    filter.update(truth, 0.5);
+    double error = std::abs(filter.heading_deg() - truth);
+    worst = std::max(worst, std::min(error, 360.0 - error));
+  }
+  EXPECT_LT(worst, 1.0);
+  EXPECT_NEAR(filter.rate_deg_s(), 30.0, 5.0);
+  EXPECT_GE(filter.heading_deg(), 0.0);
+  EXPECT_LT(filter.heading_deg(), 360.0);
 }
 
 }  // namespace
