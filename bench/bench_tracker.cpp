@@ -13,6 +13,8 @@
 //   Uses the shipped model; skipped when models/lightdenseyolo.onnx is absent.
 // BM_RingProposals: the acquisition's native-resolution proposal stage on the
 //   descent's first frame (1280 x 720, 50 m): ms per frame.
+// BM_MarkerFit/width: the pattern fit (tracker/marker_fit.h) on the descent's
+//   frame whose marker is nearest that width (px), from its true box: ms.
 #include <filesystem>
 
 #include <benchmark/benchmark.h>
@@ -23,7 +25,9 @@
 
 #include "tools/render_command.h"
 #include "tools/track_command.h"
+#include "annotations/frame_record.h"
 #include "tracker/detector.h"
+#include "tracker/marker_fit.h"
 #include "tracker/ring_proposals.h"
 #include "training/lightdenseyolo.h"
 #include "training/onnx_graph.h"
@@ -127,6 +131,28 @@ void BM_RingProposals(benchmark::State& state) {
   benchmark::DoNotOptimize(n);
 }
 BENCHMARK(BM_RingProposals)->Unit(benchmark::kMillisecond)->UseRealTime();
+
+void BM_MarkerFit(benchmark::State& state) {
+  descent_video();
+  const fs::path frames = fs::temp_directory_path() / "ldy_bench_descent" / "frames";
+  const auto truth = annotations::read_records((frames / "groundtruth.jsonl").string());
+  const annotations::FrameRecord* nearest = nullptr;
+  for (const auto& t : truth)
+    if (t.marker_width_px && t.bbox_px &&
+        (!nearest || std::abs(*t.marker_width_px - state.range(0)) < std::abs(*nearest->marker_width_px - state.range(0))))
+      nearest = &t;
+  if (!nearest) return state.SkipWithError("no frame with a marker");
+  const cv::Mat bgr = cv::imread((frames / nearest->image).string());
+  cv::Mat gray;
+  cv::transform(bgr, gray, cv::Matx13f(1.0f / 3, 1.0f / 3, 1.0f / 3));
+  cv::setNumThreads(2);
+  int found = 0;
+  for (auto _ : state) found += tracker::fit_marker(gray, *nearest->bbox_px).found;
+  state.counters["found"] = benchmark::Counter(found, benchmark::Counter::kAvgIterations);
+  state.counters["width_px"] = *nearest->marker_width_px;
+}
+BENCHMARK(BM_MarkerFit)->ArgName("width")->Arg(14)->Arg(20)->Arg(40)->Arg(80)->Arg(140)->Arg(200)
+    ->Unit(benchmark::kMillisecond)->UseRealTime();
 
 }  // namespace
 

@@ -9,7 +9,7 @@ work=sets/report-work
 rm -rf "$work" && mkdir -p "$work"
 "$ldy" generate --scene scenes/benchmark-set.yaml --out "$work/benchmark" --seed 2018 --quiet
 preds=()
-for method in ldy ldy-pc1 ldy-nopc kcf csrt mil tld medianflow atm; do
+for method in ldy ldy-pc2 ldy-pc1 ldy-nopc kcf csrt mil tld medianflow atm; do
   "$ldy" track --input "$work/benchmark" --method "$method" --out "$work/$method.jsonl" --quiet
   preds+=(--pred "$work/$method.jsonl")
 done

@@ -129,11 +129,12 @@ int main(int argc, char** argv) {
   track_cmd->add_option("--out", track.out, "JSON-lines results")->capture_default_str();
   track_cmd->add_option("--overlay", track.overlay, "Overlay video (.mp4, .avi) or image folder");
   track_cmd->add_option("--method", track.method,
-                        "ldy (Profile Checker v2), ldy-pc1, ldy-nopc; baselines from the first frame's true box: "
+                        "ldy (the pattern fit, Profile Checker v2 where it fails), ldy-pc2 (the paper's: v2 on boxes of "
+                        "150 px and more only), ldy-pc1, ldy-nopc; baselines from the first frame's true box: "
                         "kcf, csrt, mil, tld, medianflow, atm; fiducials (marker type apriltag / aruco): apriltag, aruco")
       ->capture_default_str()
       ->check(CLI::IsMember(
-          {"ldy", "ldy-pc1", "ldy-nopc", "kcf", "csrt", "mil", "tld", "medianflow", "atm", "apriltag", "aruco"}));
+          {"ldy", "ldy-pc2", "ldy-pc1", "ldy-nopc", "kcf", "csrt", "mil", "tld", "medianflow", "atm", "apriltag", "aruco"}));
   track_cmd->add_option("--tag-id", track.tag_id, "apriltag / aruco: the tag id to find")->capture_default_str();
   track_cmd->add_flag("--full-frame", track.full_frame,
                       "Run the full 320x320 network on every frame (no crops around the prediction)");

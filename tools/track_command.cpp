@@ -124,12 +124,15 @@ int run_track(const TrackOptions& options, tracker::TrackSummary* summary_out) {
     const bool fiducial_method = tracker::is_fiducial_method(options.method);
     if (options.method == "ldy") {
       tracker_options.checker = tracker::CheckerMode::kV2;
+    } else if (options.method == "ldy-pc2") {  // the paper's: v2 on large boxes, box centres below
+      tracker_options.checker = tracker::CheckerMode::kV2;
+      tracker_options.fit_small_markers = false;
     } else if (options.method == "ldy-pc1") {
       tracker_options.checker = tracker::CheckerMode::kV1;
     } else if (options.method == "ldy-nopc") {
       tracker_options.checker = tracker::CheckerMode::kNone;
     } else if (!box_method && !fiducial_method) {
-      throw std::invalid_argument("--method must be one of ldy, ldy-pc1, ldy-nopc, kcf, csrt, mil, tld, medianflow, atm,"
+      throw std::invalid_argument("--method must be one of ldy, ldy-pc2, ldy-pc1, ldy-nopc, kcf, csrt, mil, tld, medianflow, atm,"
                                   " apriltag, aruco; not '" + options.method + "'");
     }
     tracker_options.full_frame_every_frame = options.full_frame;
@@ -233,6 +236,8 @@ int run_track(const TrackOptions& options, tracker::TrackSummary* summary_out) {
                    {"method", options.method + (options.full_frame && marker_tracker ? "-full" : "")},
                    {"full_frame", r.used_full_frame},
                    {"refined", r.refined},
+                   {"direction_measured", r.direction_measured},
+                   {"direction_gated", r.direction_gated},
                    {"timing_ms",
                     {{"read", read_ms},
                      {"preprocess", r.times.preprocess_ms},

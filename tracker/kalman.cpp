@@ -29,7 +29,8 @@ void MarkerKalman::predict(double dt) {
   // Discrete white-noise acceleration for each position/velocity pair.
   const double dt2 = dt * dt, dt3 = dt2 * dt / 2, dt4 = dt2 * dt2 / 4;
   Eigen::Matrix<double, 6, 6> Q = Eigen::Matrix<double, 6, 6>::Zero();
-  const double q = options_.accel_px_s2 * options_.accel_px_s2, qs = options_.scale_accel_px_s2 * options_.scale_accel_px_s2;
+  const double accel = options_.accel_px_s2 + options_.accel_per_px_s2 * std::max(0.0, state_(4));
+  const double q = accel * accel, qs = options_.scale_accel_px_s2 * options_.scale_accel_px_s2;
   for (int axis = 0; axis < 2; ++axis) {
     Q(axis, axis) = dt4 * q;
     Q(axis, axis + 2) = Q(axis + 2, axis) = dt3 * q;

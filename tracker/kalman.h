@@ -15,6 +15,9 @@ namespace ldy::tracker {
 
 struct KalmanOptions {
   double accel_px_s2 = 400.0;        // centre acceleration noise (wind gusts, drift)
+  // ... plus this much per pixel of marker size: a gust's 2 m/s^2 is 2 px/s^2
+  // per pixel of a 1 m sheet, more pixels the closer the marker.
+  double accel_per_px_s2 = 2.0;
   double scale_accel_px_s2 = 100.0;  // size acceleration noise (descent)
   double measurement_px = 2.0;       // centre measurement noise (detector box centre)
   double measurement_scale_px = 4.0; // size measurement noise

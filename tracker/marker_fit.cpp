@@ -1,6 +1,7 @@
 #include "tracker/marker_fit.h"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <vector>
 
@@ -22,15 +23,19 @@ constexpr double kDeg = kPi / 180.0;
 // footprint, lens, demosaicing), px.
 constexpr double kImageBlurPx = 0.6;
 
-// A float copy of part of the frame, blurred, with its gradients.
+// Part of the frame as floats, blurred, with its gradients; a level whose
+// blur is wide is also shrunk (by up to the blur over 1.2 px), which keeps
+// the cost of a large marker's coarse levels near a small one's.
 struct Level {
-  cv::Mat image, gx, gy;  // CV_32F
-  double x0 = 0.0, y0 = 0.0;  // frame position of the patch's pixel (0, 0)
+  cv::Mat image, gx, gy;      // CV_32F, gradients per level pixel
+  double x0 = 0.0, y0 = 0.0;  // frame position of the region's corner pixel
+  double kx = 1.0, ky = 1.0;  // frame pixels per level pixel
 
-  // Bilinear value (and gradient) at frame point (x, y); false off the patch.
+  // Bilinear value (and gradient, per frame pixel) at frame point (x, y);
+  // false off the level.
   bool sample(double x, double y, double* value, double* dx = nullptr, double* dy = nullptr) const {
-    x -= x0;
-    y -= y0;
+    x = (x - x0 + 0.5) / kx - 0.5;
+    y = (y - y0 + 0.5) / ky - 0.5;
     if (!(x >= 0.0 && y >= 0.0 && x < image.cols - 1.0 && y < image.rows - 1.0)) return false;
     const int ix = static_cast<int>(x), iy = static_cast<int>(y);
     const float fx = static_cast<float>(x - ix), fy = static_cast<float>(y - iy);
@@ -40,19 +45,33 @@ struct Level {
       return (r0[ix] * (1 - fx) + r0[ix + 1] * fx) * (1 - fy) + (r1[ix] * (1 - fx) + r1[ix + 1] * fx) * fy;
     };
     *value = at(image);
-    if (dx) *dx = at(gx), *dy = at(gy);
+    if (dx) *dx = at(gx) / kx, *dy = at(gy) / ky;
     return true;
   }
 };
 
-Level make_level(const cv::Mat& frame_float, const cv::Rect& roi, double sigma) {
+// `roi` must lie in the frame. sigma: the blur, frame pixels.
+Level make_level(const cv::Mat& gray, const cv::Rect& roi, double sigma) {
   Level level;
   level.x0 = roi.x;
   level.y0 = roi.y;
-  if (sigma > 0.25)
-    cv::GaussianBlur(frame_float(roi), level.image, cv::Size(0, 0), sigma, sigma, cv::BORDER_REPLICATE);
+  cv::Mat region;
+  gray(roi).convertTo(region, CV_32F);
+  const double shrink = sigma > 2.4 ? sigma / 1.2 : 1.0;
+  double level_sigma = sigma;
+  if (shrink > 1.0) {
+    const cv::Size size(std::max(4, static_cast<int>(std::lround(roi.width / shrink))),
+                        std::max(4, static_cast<int>(std::lround(roi.height / shrink))));
+    cv::resize(region, region, size, 0, 0, cv::INTER_AREA);
+    level.kx = static_cast<double>(roi.width) / size.width;
+    level.ky = static_cast<double>(roi.height) / size.height;
+    // The area average is a box of kx pixels: a blur of about 0.29 kx.
+    level_sigma = std::sqrt(std::max(0.25, sigma * sigma - std::pow(0.29 * level.kx, 2))) / level.kx;
+  }
+  if (level_sigma > 0.25)
+    cv::GaussianBlur(region, level.image, cv::Size(0, 0), level_sigma, level_sigma, cv::BORDER_REPLICATE);
   else
-    level.image = frame_float(roi).clone();
+    level.image = region;
   const cv::Mat kernel = (cv::Mat_<float>(1, 3) << -0.5f, 0.0f, 0.5f);
   cv::filter2D(level.image, level.gx, CV_32F, kernel, cv::Point(-1, -1), 0.0, cv::BORDER_REPLICATE);
   cv::filter2D(level.image, level.gy, CV_32F, kernel.t(), cv::Point(-1, -1), 0.0, cv::BORDER_REPLICATE);
@@ -63,10 +82,13 @@ Level make_level(const cv::Mat& frame_float, const cv::Rect& roi, double sigma) 
 // and rotation of the sheet's x axis (image angle, CCW as displayed).
 struct Pose {
   double cx = 0.0, cy = 0.0, s = 0.0, theta = 0.0;  // theta in radians
-  Eigen::Vector2d at(double u, double v) const {
-    const double c = std::cos(theta), sn = std::sin(theta);
-    return {cx + s * (c * u - sn * v), cy - s * (sn * u + c * v)};
-  }
+};
+
+// The pose's map, its rotation's sine and cosine taken once.
+struct PoseMap {
+  explicit PoseMap(const Pose& p) : cx(p.cx), cy(p.cy), a(p.s * std::cos(p.theta)), b(p.s * std::sin(p.theta)) {}
+  Eigen::Vector2d at(double u, double v) const { return {cx + a * u - b * v, cy - (b * u + a * v)}; }
+  double cx, cy, a, b;
 };
 
 // A point of the sheet with its inks blurred to the image's blur: the shares
@@ -140,10 +162,11 @@ struct FitState {
 FitState evaluate(const Level& level, const std::vector<ModelPoint>& points, const Pose& pose) {
   FitState state;
   state.pose = pose;
+  const PoseMap map(pose);
   std::vector<double> values(points.size()), weights(points.size(), 1.0);
   std::vector<char> valid(points.size(), 0);
   for (size_t i = 0; i < points.size(); ++i) {
-    const Eigen::Vector2d x = pose.at(points[i].u, points[i].v);
+    const Eigen::Vector2d x = map.at(points[i].u, points[i].v);
     valid[i] = level.sample(x.x(), x.y(), &values[i]);
     state.valid += valid[i];
   }
@@ -172,9 +195,10 @@ FitState refine(const Level& level, const std::vector<ModelPoint>& points, Pose 
   Eigen::Vector3d inks = Eigen::Vector3d::Zero();
   for (int it = 0; it < iterations; ++it) {
     const double c = std::cos(pose.theta), sn = std::sin(pose.theta);
+    const PoseMap map(pose);
     int count = 0;
     for (size_t i = 0; i < n; ++i) {
-      const Eigen::Vector2d x = pose.at(points[i].u, points[i].v);
+      const Eigen::Vector2d x = map.at(points[i].u, points[i].v);
       valid[i] = level.sample(x.x(), x.y(), &values[i], &gx[i], &gy[i]);
       count += valid[i];
     }
@@ -212,7 +236,7 @@ FitState refine(const Level& level, const std::vector<ModelPoint>& points, Pose 
     pose.cy += std::clamp(step(1), -limit, limit);
     pose.s += std::clamp(step(2), -limit, limit);
     pose.theta += std::clamp(step(3), -6.0 * kDeg, 6.0 * kDeg);
-    if (std::hypot(step(0), step(1)) < 0.003 && std::abs(step(2)) < 0.003 && std::abs(step(3)) < 0.005 * kDeg) break;
+    if (std::hypot(step(0), step(1)) < 0.01 && std::abs(step(2)) < 0.01 && std::abs(step(3)) < 0.01 * kDeg) break;
   }
   return evaluate(level, points, pose);
 }
@@ -222,19 +246,28 @@ FitState refine(const Level& level, const std::vector<ModelPoint>& points, Pose 
 // outer disc. The score is the contrast of the frame's angular means on the
 // bright radii against the dark ones: off centre, or at the wrong scale,
 // samples fall into the other zones and the contrast drops.
-double radial_score(const Level& level, double cx, double cy, double s) {
+// `fine` takes 16 angles per radius, else 8 (every other one).
+double radial_score(const Level& level, double cx, double cy, double s, bool fine) {
   static constexpr double kBright[] = {0.03, 0.06, 0.32, 0.36, 0.40, 0.44};
   static constexpr double kDark[] = {0.13, 0.16, 0.19, 0.22, 0.25};
   constexpr int kAngles = 16;
+  static const auto directions = [] {  // between the spokes
+    std::array<std::array<double, 2>, kAngles> d;
+    for (int j = 0; j < kAngles; ++j) {
+      const double a = (j + 0.5) * 2.0 * kPi / kAngles;
+      d[j] = {std::cos(a), std::sin(a)};
+    }
+    return d;
+  }();
+  const int stride = fine ? 1 : 2;
   auto ring_mean = [&](double radius, double* mean) {
     double sum = 0.0;
-    for (int j = 0; j < kAngles; ++j) {
-      const double a = (j + 0.5) * 2.0 * kPi / kAngles;  // between the spokes
+    for (int j = 0; j < kAngles; j += stride) {
       double value = 0.0;
-      if (!level.sample(cx + radius * s * std::cos(a), cy - radius * s * std::sin(a), &value)) return false;
+      if (!level.sample(cx + radius * s * directions[j][0], cy - radius * s * directions[j][1], &value)) return false;
       sum += value;
     }
-    *mean = sum / kAngles;
+    *mean = sum * stride / kAngles;
     return true;
   };
   double bright = 0.0, dark = 0.0, m = 0.0;
@@ -306,43 +339,34 @@ MarkerFit fit_marker(const cv::Mat& gray, const std::array<double, 4>& box, cons
   const double sigma_search = search_sigma_px(side);
   const cv::Rect roi = marker_fit_region(box, gray.size());
   if (roi.width < 8 || roi.height < 8) return result;
-  cv::Mat patch;
-  gray(roi).convertTo(patch, CV_32F);
-  const cv::Rect local(0, 0, roi.width, roi.height);
-  auto level_at = [&](double sigma) {
-    Level level = make_level(patch, local, sigma);
-    level.x0 = roi.x;
-    level.y0 = roi.y;
-    return level;
-  };
-
   // 1. Centre and scale: the best radial match around the box centre.
-  const Level search = level_at(sigma_search);
+  const Level search = make_level(gray, roi, sigma_search);
   Pose pose;
   double best = -1e30;
   for (double scale : {0.70, 0.78, 0.86, 0.94, 1.02})
-    for (int j = -5; j <= 5; ++j)
-      for (int i = -5; i <= 5; ++i) {
-        const double cx = bcx + 0.05 * i * side, cy = bcy + 0.05 * j * side;
-        const double score = radial_score(search, cx, cy, scale * side);
+    for (int j = -3; j <= 3; ++j)
+      for (int i = -3; i <= 3; ++i) {
+        const double cx = bcx + 0.08 * i * side, cy = bcy + 0.08 * j * side;
+        const double score = radial_score(search, cx, cy, scale * side, false);
         if (score > best) best = score, pose.cx = cx, pose.cy = cy, pose.s = scale * side;
       }
   if (!(best >= options.min_contrast / 2)) return result;
   // A finer grid around the best: a quarter of the step, and the scale.
   {
     const Pose around = pose;
+    best = -1e30;
     for (double scale : {0.96, 1.0, 1.04})
       for (int j = -3; j <= 3; ++j)
         for (int i = -3; i <= 3; ++i) {
-          const double cx = around.cx + 0.0125 * i * side, cy = around.cy + 0.0125 * j * side;
-          const double score = radial_score(search, cx, cy, scale * around.s);
+          const double cx = around.cx + 0.02 * i * side, cy = around.cy + 0.02 * j * side;
+          const double score = radial_score(search, cx, cy, scale * around.s, true);
           if (score > best) best = score, pose.cx = cx, pose.cy = cy, pose.s = scale * around.s;
         }
   }
 
   // 2. Rotation from the wedge, 3. the fit, coarse then fine.
   const double sigma_coarse = std::max(0.7, 0.03 * pose.s);
-  const Level coarse = level_at(sigma_coarse);
+  const Level coarse = make_level(gray, roi, sigma_coarse);
   pose.theta = wedge_rotation(coarse, pose.cx, pose.cy, pose.s);
   auto points_for = [&](double sigma_px, double spacing_px) {
     const double blur = std::hypot(sigma_px, kImageBlurPx) / pose.s;  // units of W
@@ -350,9 +374,17 @@ MarkerFit fit_marker(const cv::Mat& gray, const std::array<double, 4>& box, cons
   };
   const double coarse_spacing = std::max(1.0, pose.s / 32.0);
   FitState fit = refine(coarse, points_for(sigma_coarse, coarse_spacing), pose, options.iterations);
-  const double fine_spacing = std::max(1.0, fit.pose.s / 56.0);
+  const double fine_spacing = std::max(1.0, fit.pose.s / 40.0);
   const double sigma_fine = std::max(0.6, 0.45 * fine_spacing);
-  const Level fine = level_at(sigma_fine);
+  // The fine level covers the fitted sheet only: its corners (0.71 W from
+  // the centre) and the blur's reach.
+  const double reach = 0.75 * fit.pose.s + 3.0 * sigma_fine + 4.0;
+  const cv::Rect fine_roi = cv::Rect(static_cast<int>(std::floor(fit.pose.cx - reach)),
+                                     static_cast<int>(std::floor(fit.pose.cy - reach)),
+                                     static_cast<int>(std::ceil(2 * reach)) + 1, static_cast<int>(std::ceil(2 * reach)) + 1) &
+                            roi;
+  if (fine_roi.width < 8 || fine_roi.height < 8) return result;
+  const Level fine = make_level(gray, fine_roi, sigma_fine);
   std::vector<ModelPoint> points = points_for(sigma_fine, fine_spacing);
   fit = refine(fine, points, fit.pose, options.iterations);
   if (fit.valid < 16) return result;

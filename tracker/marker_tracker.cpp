@@ -213,53 +213,63 @@ TrackResult MarkerTracker::process(const cv::Mat& bgr, double time_s) {
   }
   if (chosen) {
     const auto& b = chosen->bbox_px;
-    Eigen::Vector2d centre((b[0] + b[2]) / 2, (b[1] + b[3]) / 2);
+    const Eigen::Vector2d box_centre((b[0] + b[2]) / 2, (b[1] + b[3]) / 2);
+    Eigen::Vector2d centre = box_centre;
     const double size = 0.5 * ((b[2] - b[0]) + (b[3] - b[1]));
     double noise = options_.kalman.measurement_px + 0.05 * size;
     result.confidence = chosen->confidence;
     const bool large = (b[2] - b[0]) >= options_.large_box_px && (b[3] - b[1]) >= options_.large_box_px;
     std::optional<double> measured_direction;
     double direction_noise_deg = 0.0;
-    if (large && options_.checker != CheckerMode::kNone) {
+    const bool use_fit = options_.checker == CheckerMode::kV2 && options_.fit_small_markers &&
+                         std::min(b[2] - b[0], b[3] - b[1]) >= options_.fit.min_box_px;
+    // One gray region for both: the fit reads more around the box.
+    t = Clock::now();
+    const double margin = 0.15 * std::max(b[2] - b[0], b[3] - b[1]);
+    const cv::Rect profile_region(static_cast<int>(b[0] - margin), static_cast<int>(b[1] - margin),
+                                  static_cast<int>(b[2] - b[0] + 2 * margin), static_cast<int>(b[3] - b[1] + 2 * margin));
+    const bool profile = large && options_.checker != CheckerMode::kNone;
+    const cv::Mat* gray = nullptr;
+    if (profile || use_fit)
+      gray = &gray_mean(bgr, use_fit ? marker_fit_region(b, bgr.size()) | profile_region : profile_region, gray_);
+    result.times.preprocess_ms += ms_since(t);
+    // The fit first: from 12 px up it gives the centre and the heading. On
+    // a large box Profile Checker v2 (the paper's) is the fallback where the
+    // fit fails: measured on the benchmark set's 250-560 px markers, v2's
+    // centre was 1.5-18 px off where the fit's was 0.4-1.8, and a detector's
+    // box shifted by 37 px put v2's centre 37 px off and the fit's 0.3.
+    bool fitted = false;
+    if (use_fit) {
       t = Clock::now();
-      const double margin = 0.15 * std::max(b[2] - b[0], b[3] - b[1]);
-      const cv::Rect region(static_cast<int>(b[0] - margin), static_cast<int>(b[1] - margin),
-                            static_cast<int>(b[2] - b[0] + 2 * margin), static_cast<int>(b[3] - b[1] + 2 * margin));
-      const cv::Mat& gray = gray_mean(bgr, region, gray_);
-      result.times.preprocess_ms += ms_since(t);
-      t = Clock::now();
-      const ProfileResult profile =
-          options_.checker == CheckerMode::kV2 ? profile_checker_v2(gray, b) : profile_checker_v1(gray, b);
-      result.times.profile_ms = ms_since(t);
-      // A refined centre far from the box centre is a misfit (clutter, fog):
-      // keep the box's.
-      const bool plausible =
-          profile.found && std::hypot(profile.center_px[0] - centre.x(), profile.center_px[1] - centre.y()) <
-                               0.15 * std::max(b[2] - b[0], b[3] - b[1]);
-      if (plausible) {
-        centre = {profile.center_px[0], profile.center_px[1]};
-        noise = options_.checker == CheckerMode::kV2 ? options_.kalman.refined_measurement_px : noise;
-        result.refined = true;
-        measured_direction = profile.direction_deg;
-        direction_noise_deg = 1.5;
-      }
-    } else if (options_.checker == CheckerMode::kV2 && options_.fit_small_markers &&
-               std::min(b[2] - b[0], b[3] - b[1]) >= options_.fit.min_box_px) {
-      t = Clock::now();
-      const cv::Mat& gray = gray_mean(bgr, marker_fit_region(b, bgr.size()), gray_);
-      result.times.preprocess_ms += ms_since(t);
-      t = Clock::now();
-      const MarkerFit fit = fit_marker(gray, b, options_.fit);
-      result.times.profile_ms = ms_since(t);
-      const bool plausible = fit.found && std::hypot(fit.center_px[0] - centre.x(), fit.center_px[1] - centre.y()) <
-                                              0.25 * std::max(b[2] - b[0], b[3] - b[1]);
-      if (plausible) {
+      const MarkerFit fit = fit_marker(*gray, b, options_.fit);
+      result.times.profile_ms += ms_since(t);
+      fitted = fit.found && std::hypot(fit.center_px[0] - box_centre.x(), fit.center_px[1] - box_centre.y()) <
+                                0.25 * std::max(b[2] - b[0], b[3] - b[1]);
+      if (fitted) {
         centre = {fit.center_px[0], fit.center_px[1]};
         noise = options_.fit_centre_noise_px;
         result.refined = true;
         measured_direction = fit.direction_deg;
         // Measured on rendered markers: about 1 degree at 20 px, 0.1 at 100.
         direction_noise_deg = (0.5 + 20.0 / fit.width_px) / std::max(0.3, fit.direction_confidence);
+      }
+    }
+    if (profile && !fitted) {
+      t = Clock::now();
+      const ProfileResult checked =
+          options_.checker == CheckerMode::kV2 ? profile_checker_v2(*gray, b) : profile_checker_v1(*gray, b);
+      result.times.profile_ms += ms_since(t);
+      // A refined centre far from the box centre is a misfit (clutter, fog):
+      // keep the box's.
+      const bool plausible =
+          checked.found && std::hypot(checked.center_px[0] - centre.x(), checked.center_px[1] - centre.y()) <
+                               0.15 * std::max(b[2] - b[0], b[3] - b[1]);
+      if (plausible) {
+        centre = {checked.center_px[0], checked.center_px[1]};
+        noise = options_.checker == CheckerMode::kV2 ? options_.kalman.refined_measurement_px : noise;
+        result.refined = true;
+        measured_direction = checked.direction_deg;
+        direction_noise_deg = 1.5;
       }
     }
     if (measured_direction) {

@@ -112,22 +112,26 @@ TEST_P(TrackedSequence, MeetsTheShippedModelsFigures) {
 // Thresholds: see the header comment. Measured figures in the comments.
 INSTANTIATE_TEST_SUITE_P(
     Sequences, TrackedSequence,
-    // Measured with models/lightdenseyolo.onnx (step 1875), this machine:
-    //   far        five seeds (101-105) pooled: recall 0.948, CLE mean 1.24 px (per seed 0.935
-    //              0.968 0.935 0.903 1.000; first lock on frame 0 or 1). Acquisition by native-
-    //              resolution ring proposals verified on 96 px crops (2026-12-14); before, with
-    //              the full frame at 320 only: 0.774, the first lock after 4 to 9 frames.
-    //   far70      a 70 m start (9.8-10.7 px), five seeds pooled: recall 0.897, CLE mean 0.88 px
-    //              (per seed 0.839 0.871 0.903 0.903 0.968); at 320 the marker is 2.5 x 4 px.
-    //   close      recall 1.000, CLE mean 3.11 px, direction median 0.02 deg, known on 38 % of frames
-    //   morning    recall 1.000, CLE mean 1.46 px
-    //   afternoon  recall 0.968, CLE mean 1.77 px
-    //   evening    recall 1.000, CLE mean 1.55 px
-    //   wind       recall 1.000, CLE mean 2.13 px
-    ::testing::Values(Expectation{"far", 0.90, 1.6, -1, 0, 5}, Expectation{"far70", 0.85, 1.4, -1, 0, 5},
-                      Expectation{"close", 0.9, 5.0, 3.0, 0.25},
-                      Expectation{"morning", 0.9, 2.5, -1, 0}, Expectation{"afternoon", 0.85, 3.0, -1, 0},
-                      Expectation{"evening", 0.9, 2.5, -1, 0}, Expectation{"wind", 0.9, 3.5, -1, 0}),
+    // Measured with models/lightdenseyolo.onnx (step 1875), this machine, 2026-12-15,
+    // with the pattern fit and the heading filter:
+    //   far        five seeds (101-105) pooled: recall 0.955, CLE mean 0.22 px (per seed 1.000
+    //              0.935 0.935 0.903 1.000), direction median 0.33-0.61 deg, known on 0.90-1.00
+    //              of frames. Acquisition by native-resolution ring proposals verified on 96 px
+    //              crops (2026-12-14); before, with the full frame at 320 only: 0.774. Before the
+    //              fit: CLE mean 1.24 px and no direction.
+    //   far70      a 70 m start (9.8-10.7 px), five seeds pooled: recall 0.877, CLE mean 0.59 px,
+    //              direction median per seed 0.6-3.8 deg, known on 0.41-1.00 of frames (the
+    //              markers under 12 px are not fitted).
+    //   close      recall 1.000, CLE mean 0.04 px, direction median 0.10 deg, known on 100 %
+    //              (before the fit: 3.11 px, known on 38 %)
+    //   morning    recall 1.000, CLE mean 0.03 px, direction median 0.38 deg, known 100 %
+    //   afternoon  recall 1.000, CLE mean 0.02 px, direction median 0.38 deg, known 100 %
+    //   evening    recall 1.000, CLE mean 0.03 px, direction median 0.30 deg, known 100 %
+    //   wind       recall 1.000, CLE mean 0.41 px, direction median 0.11 deg, known 100 %
+    ::testing::Values(Expectation{"far", 0.90, 0.5, 1.0, 0.85, 5}, Expectation{"far70", 0.85, 1.0, 4.0, 0.5, 5},
+                      Expectation{"close", 0.9, 0.3, 1.0, 0.95},
+                      Expectation{"morning", 0.9, 0.3, 1.0, 0.95}, Expectation{"afternoon", 0.9, 0.3, 1.0, 0.95},
+                      Expectation{"evening", 0.9, 0.3, 1.0, 0.95}, Expectation{"wind", 0.9, 1.0, 1.0, 0.95}),
     [](const ::testing::TestParamInfo<Expectation>& info) { return std::string(info.param.sequence); });
 
 TEST(TrackedSequence, TheDecoyNeverCapturesTheTrack) {
