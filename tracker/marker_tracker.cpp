@@ -48,6 +48,7 @@ void MarkerTracker::reset() {
   last_time_s_.reset();
   predicted_frames_ = 0;
   proposal_misses_ = 0;
+  no_wedge_frames_ = 0;
   last_marker_px_ = 0.0;
   rejected_.clear();
 }
@@ -113,6 +114,7 @@ TrackResult MarkerTracker::process(const cv::Mat& bgr, double time_s) {
     // decoy (the rings without the wedge) can look as confident as the
     // marker, so where a box is large enough to show it, the direction wedge
     // found by Profile Checker v2 outranks any confidence.
+    const bool fit_enabled = options_.checker == CheckerMode::kV2 && options_.fit_small_markers;
     struct Verified {
       ImageDetection detection;
       double score;  // confidence, + 1 where the wedge was found
@@ -135,7 +137,13 @@ TrackResult MarkerTracker::process(const cv::Mat& bgr, double time_s) {
         }
         double score = v.confidence;
         const auto& b = v.bbox_px;
-        if (b[2] - b[0] >= options_.wedge_check_px && b[3] - b[1] >= options_.wedge_check_px) {
+        if (fit_enabled && std::min(b[2] - b[0], b[3] - b[1]) >= options_.fit.min_box_px) {
+          // The wedge, found by the pattern fit from 12 px up.
+          const MarkerFit fit = fit_marker(gray_mean(bgr, marker_fit_region(b, bgr.size()), gray_), b, options_.fit);
+          const bool wedge = fit.found && fit.direction_deg;
+          if (wedge) score += 1.0;
+          if (!wedge && std::min(b[2] - b[0], b[3] - b[1]) >= options_.wedge_required_px) return std::nullopt;
+        } else if (b[2] - b[0] >= options_.wedge_check_px && b[3] - b[1] >= options_.wedge_check_px) {
           const double margin = 0.15 * std::max(b[2] - b[0], b[3] - b[1]);
           const cv::Rect region(static_cast<int>(b[0] - margin), static_cast<int>(b[1] - margin),
                                 static_cast<int>(b[2] - b[0] + 2 * margin), static_cast<int>(b[3] - b[1] + 2 * margin));
@@ -279,6 +287,26 @@ TrackResult MarkerTracker::process(const cv::Mat& bgr, double time_s) {
       } else {
         result.direction_gated = true;
       }
+    }
+    // A look-alike holding the track: large enough to show the wedge, wholly
+    // in the frame, and no wedge for several detections in a row.
+    const bool wedge_visible = use_fit && std::min(b[2] - b[0], b[3] - b[1]) >= options_.wedge_required_px &&
+                               b[0] >= 2 && b[1] >= 2 && b[2] <= bgr.cols - 3 && b[3] <= bgr.rows - 3;
+    no_wedge_frames_ = wedge_visible && !measured_direction ? no_wedge_frames_ + 1 : 0;
+    if (options_.decoy_drop_frames > 0 && no_wedge_frames_ >= options_.decoy_drop_frames) {
+      rejected_.push_back({box_centre, size, frame_index_});
+      kalman_.reset();
+      heading_.reset();
+      predicted_frames_ = 0;
+      no_wedge_frames_ = 0;
+      last_marker_px_ = 0.0;
+      TrackResult lost;
+      lost.times = result.times;
+      lost.used_full_frame = result.used_full_frame;
+      lost.state = TrackState::kLost;
+      ++frame_index_;
+      lost.times.total_ms = ms_since(start);
+      return lost;
     }
     t = Clock::now();
     kalman_.update(centre, size, noise);

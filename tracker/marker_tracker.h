@@ -35,7 +35,18 @@ struct TrackerOptions {
   double acquire_confidence = 0.2;  // to start a track (the best candidate's crop confidence)
   double candidate_confidence = 0.01;  // full-frame boxes kept as acquisition candidates
   int acquire_candidates = 6;       // how many are verified on a native-resolution crop
-  double wedge_check_px = 40.0;     // verified boxes this large must show the wedge to win over a decoy
+  // A verified box in which the pattern fit (from fit.min_box_px) finds the
+  // direction wedge wins over any that does not: a decoy (the rings without
+  // the wedge) scores as high as the marker. Without the fit (ldy-pc2,
+  // ldy-pc1, ldy-nopc), Profile Checker v2 looks for it on boxes this large.
+  double wedge_check_px = 40.0;
+  // With the fit, a candidate this large (each side) must show the wedge to
+  // start a track at all, and a held track this large, wholly in the frame,
+  // that shows no wedge for decoy_drop_frames detections in a row is dropped
+  // (a decoy, a white disc, a ring): measured without marker in view, the
+  // tracker otherwise followed look-alikes on 1,077 of 1,080 frames.
+  double wedge_required_px = 20.0;
+  int decoy_drop_frames = 6;
   // Acquisition at native resolution (tracker/ring_proposals.h): each frame
   // the best few ring proposals not yet rejected are verified on crops; the
   // squashed full frame is searched only after this many frames in a row
@@ -111,6 +122,7 @@ class MarkerTracker {
   int predicted_frames_ = 0;
   int frame_index_ = 0;
   int proposal_misses_ = 0;  // acquisition frames in a row whose proposals verified nothing
+  int no_wedge_frames_ = 0;  // detections in a row, large enough to show it, without the wedge
   double last_marker_px_ = 0.0;  // the size of the last detection in this sequence
   struct Rejected {
     Eigen::Vector2d centre;
