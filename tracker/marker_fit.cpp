@@ -343,13 +343,20 @@ MarkerFit fit_marker(const cv::Mat& gray, const std::array<double, 4>& box, cons
   const Level search = make_level(gray, roi, sigma_search);
   Pose pose;
   double best = -1e30;
-  for (double scale : {0.70, 0.78, 0.86, 0.94, 1.02})
+  // Sheet widths from 0.7 of the box's shorter side (a square sheet turned
+  // by 45 degrees fills 1.41 of its width) to its longer side: the network's
+  // box can be far off in one direction (30 px tall for a 14 px marker).
+  const double smallest = 0.7 * std::min(bw, bh), largest = 1.02 * std::max(bw, bh);
+  const int scales = std::max(5, static_cast<int>(std::ceil(std::log(largest / smallest) / std::log(1.1))) + 1);
+  for (int k = 0; k < scales; ++k) {
+    const double width = smallest * std::pow(largest / smallest, k / (scales - 1.0));
     for (int j = -3; j <= 3; ++j)
       for (int i = -3; i <= 3; ++i) {
         const double cx = bcx + 0.08 * i * side, cy = bcy + 0.08 * j * side;
-        const double score = radial_score(search, cx, cy, scale * side, false);
-        if (score > best) best = score, pose.cx = cx, pose.cy = cy, pose.s = scale * side;
+        const double score = radial_score(search, cx, cy, width, false);
+        if (score > best) best = score, pose.cx = cx, pose.cy = cy, pose.s = width;
       }
+  }
   if (!(best >= options.min_contrast / 2)) return result;
   // A finer grid around the best: a quarter of the step, and the scale.
   {
@@ -422,7 +429,7 @@ MarkerFit fit_marker(const cv::Mat& gray, const std::array<double, 4>& box, cons
   result.relative_residual = std::sqrt(fit.ssd) / std::max(1e-9, std::abs(fit.inks(1)));
   result.direction_confidence = second < 1e300 ? std::clamp(1.0 - fit.ssd / second, 0.0, 1.0) : 0.0;
   const bool plausible = std::hypot(fit.pose.cx - bcx, fit.pose.cy - bcy) <= 0.4 * side &&
-                         fit.pose.s >= 0.45 * side && fit.pose.s <= 1.4 * side;
+                         fit.pose.s >= 0.45 * std::min(bw, bh) && fit.pose.s <= 1.4 * std::max(bw, bh);
   result.found = plausible && result.contrast >= options.min_contrast &&
                  result.relative_residual <= options.max_relative_residual;
   if (result.found && result.direction_confidence >= options.min_direction_confidence)

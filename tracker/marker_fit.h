@@ -27,7 +27,7 @@ namespace ldy::tracker {
 struct MarkerFitOptions {
   double min_box_px = 12.0;                // smaller boxes are not fitted
   double min_contrast = 12.0;              // fitted white minus black, gray levels
-  double max_relative_residual = 0.35;     // robust RMS residual / contrast
+  double max_relative_residual = 0.45;     // robust RMS residual / contrast (markers 0.02-0.04, a decoy 0.35)
   double min_direction_confidence = 0.3;   // a direction below it is not reported
   int iterations = 10;                     // Gauss-Newton steps per blur level
 };

@@ -247,6 +247,7 @@ TrackResult MarkerTracker::process(const cv::Mat& bgr, double time_s) {
     // centre was 1.5-18 px off where the fit's was 0.4-1.8, and a detector's
     // box shifted by 37 px put v2's centre 37 px off and the fit's 0.3.
     bool fitted = false;
+    std::optional<double> fitted_extent;  // the sheet's axis-aligned extent, px, where fitted
     if (use_fit) {
       t = Clock::now();
       const MarkerFit fit = fit_marker(*gray, b, options_.fit);
@@ -255,6 +256,8 @@ TrackResult MarkerTracker::process(const cv::Mat& bgr, double time_s) {
                                 0.25 * std::max(b[2] - b[0], b[3] - b[1]);
       if (fitted) {
         centre = {fit.center_px[0], fit.center_px[1]};
+        const double a = fit.rotation_deg * M_PI / 180.0;
+        fitted_extent = fit.width_px * (std::abs(std::cos(a)) + std::abs(std::sin(a)));
         noise = options_.fit_centre_noise_px;
         result.refined = true;
         measured_direction = fit.direction_deg;
@@ -288,9 +291,11 @@ TrackResult MarkerTracker::process(const cv::Mat& bgr, double time_s) {
         result.direction_gated = true;
       }
     }
-    // A look-alike holding the track: large enough to show the wedge, wholly
-    // in the frame, and no wedge for several detections in a row.
-    const bool wedge_visible = use_fit && std::min(b[2] - b[0], b[3] - b[1]) >= options_.wedge_required_px &&
+    // A decoy holding the track: its rings fitted, large enough to show the
+    // wedge, wholly in the frame, and no wedge for several detections in a
+    // row. (A marker going behind a cover fails the fit instead: the track
+    // must coast through that.)
+    const bool wedge_visible = fitted && std::min(b[2] - b[0], b[3] - b[1]) >= options_.wedge_required_px &&
                                b[0] >= 2 && b[1] >= 2 && b[2] <= bgr.cols - 3 && b[3] <= bgr.rows - 3;
     no_wedge_frames_ = wedge_visible && !measured_direction ? no_wedge_frames_ + 1 : 0;
     if (options_.decoy_drop_frames > 0 && no_wedge_frames_ >= options_.decoy_drop_frames) {
@@ -309,8 +314,12 @@ TrackResult MarkerTracker::process(const cv::Mat& bgr, double time_s) {
       return lost;
     }
     t = Clock::now();
-    kalman_.update(centre, size, noise);
-    last_marker_px_ = size;
+    // The fitted sheet gives the box too: the detector's box size is the
+    // network's guess (a 14 px marker at 50 m came out 30 px tall on two
+    // frames of three), the fit's is the pattern's.
+    const double measured_size = fitted_extent ? *fitted_extent : size;
+    kalman_.update(centre, measured_size, noise);
+    last_marker_px_ = measured_size;
     result.times.kalman_ms += ms_since(t);
     predicted_frames_ = 0;
     result.state = TrackState::kDetected;
@@ -318,7 +327,8 @@ TrackResult MarkerTracker::process(const cv::Mat& bgr, double time_s) {
     // the filtered centre, which also smooths the box centre of small boxes.
     const Eigen::Vector2d filtered = kalman_.centre();
     result.center_px = std::array<double, 2>{filtered.x(), filtered.y()};
-    const double half_w = (b[2] - b[0]) / 2, half_h = (b[3] - b[1]) / 2;
+    const double half_w = fitted_extent ? *fitted_extent / 2 : (b[2] - b[0]) / 2;
+    const double half_h = fitted_extent ? *fitted_extent / 2 : (b[3] - b[1]) / 2;
     result.bbox_px = std::array<double, 4>{filtered.x() - half_w, filtered.y() - half_h, filtered.x() + half_w,
                                            filtered.y() + half_h};
   } else if (kalman_.initialised() && predicted_frames_ < options_.max_predicted_frames) {

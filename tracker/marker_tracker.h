@@ -42,9 +42,8 @@ struct TrackerOptions {
   double wedge_check_px = 40.0;
   // With the fit, a candidate this large (each side) must show the wedge to
   // start a track at all, and a held track this large, wholly in the frame,
-  // that shows no wedge for decoy_drop_frames detections in a row is dropped
-  // (a decoy, a white disc, a ring): measured without marker in view, the
-  // tracker otherwise followed look-alikes on 1,077 of 1,080 frames.
+  // whose rings fit but show no wedge for decoy_drop_frames detections in a
+  // row is dropped (a decoy).
   double wedge_required_px = 20.0;
   int decoy_drop_frames = 6;
   // Acquisition at native resolution (tracker/ring_proposals.h): each frame
