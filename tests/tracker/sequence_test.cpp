@@ -112,26 +112,24 @@ TEST_P(TrackedSequence, MeetsTheShippedModelsFigures) {
 // Thresholds: see the header comment. Measured figures in the comments.
 INSTANTIATE_TEST_SUITE_P(
     Sequences, TrackedSequence,
-    // Measured with models/lightdenseyolo.onnx (step 1875), this machine, 2026-12-15,
-    // with the pattern fit and the heading filter:
-    //   far        five seeds (101-105) pooled: recall 0.955, CLE mean 0.22 px (per seed 1.000
-    //              0.935 0.935 0.903 1.000), direction median 0.33-0.61 deg, known on 0.90-1.00
-    //              of frames. Acquisition by native-resolution ring proposals verified on 96 px
-    //              crops (2026-12-14); before, with the full frame at 320 only: 0.774. Before the
-    //              fit: CLE mean 1.24 px and no direction.
-    //   far70      a 70 m start (9.8-10.7 px), five seeds pooled: recall 0.877, CLE mean 0.59 px,
-    //              direction median per seed 0.6-3.8 deg, known on 0.41-1.00 of frames (the
-    //              markers under 12 px are not fitted).
-    //   close      recall 1.000, CLE mean 0.04 px, direction median 0.10 deg, known on 100 %
+    // Measured with models/lightdenseyolo.onnx (the far-range fine-tuning, step 6937), this
+    // machine, 2026-12-15, with the pattern fit and the heading filter:
+    //   far        five seeds (101-105) pooled: recall 1.000, CLE mean 0.06 px, direction median
+    //              0.36-0.69 deg, known on 100 % of frames. The model of step 1875 with the same
+    //              tracker: 0.955 and 0.22 px; with the full frame at 320 only: 0.774.
+    //   far70      a 70 m start (9.8-10.7 px), five seeds pooled: recall 0.994, CLE mean 0.17 px,
+    //              direction median per seed 0.7-2.5 deg, known on 0.97-1.00 of frames (step
+    //              1875: 0.884, 0.56 px, known on 0.41-1.00).
+    //   close      recall 1.000, CLE mean 0.04 px, direction median 0.06 deg, known on 100 %
     //              (before the fit: 3.11 px, known on 38 %)
-    //   morning    recall 1.000, CLE mean 0.03 px, direction median 0.38 deg, known 100 %
-    //   afternoon  recall 1.000, CLE mean 0.02 px, direction median 0.38 deg, known 100 %
-    //   evening    recall 1.000, CLE mean 0.03 px, direction median 0.30 deg, known 100 %
-    //   wind       recall 1.000, CLE mean 0.41 px, direction median 0.11 deg, known 100 %
-    ::testing::Values(Expectation{"far", 0.90, 0.5, 1.0, 0.85, 5}, Expectation{"far70", 0.85, 1.0, 4.0, 0.5, 5},
-                      Expectation{"close", 0.9, 0.3, 1.0, 0.95},
-                      Expectation{"morning", 0.9, 0.3, 1.0, 0.95}, Expectation{"afternoon", 0.9, 0.3, 1.0, 0.95},
-                      Expectation{"evening", 0.9, 0.3, 1.0, 0.95}, Expectation{"wind", 0.9, 1.0, 1.0, 0.95}),
+    //   morning    recall 1.000, CLE mean 0.03 px, direction median 0.35 deg, known 100 %
+    //   afternoon  recall 1.000, CLE mean 0.02 px, direction median 0.42 deg, known 100 %
+    //   evening    recall 1.000, CLE mean 0.03 px, direction median 0.34 deg, known 100 %
+    //   wind       recall 1.000, CLE mean 0.41 px, direction median 0.12 deg, known 100 %
+    ::testing::Values(Expectation{"far", 0.95, 0.3, 1.0, 0.95, 5}, Expectation{"far70", 0.95, 0.5, 3.0, 0.9, 5},
+                      Expectation{"close", 0.95, 0.3, 1.0, 0.95},
+                      Expectation{"morning", 0.95, 0.3, 1.0, 0.95}, Expectation{"afternoon", 0.95, 0.3, 1.0, 0.95},
+                      Expectation{"evening", 0.95, 0.3, 1.0, 0.95}, Expectation{"wind", 0.95, 1.0, 1.0, 0.95}),
     [](const ::testing::TestParamInfo<Expectation>& info) { return std::string(info.param.sequence); });
 
 TEST(TrackedSequence, TheDecoyNeverCapturesTheTrack) {
@@ -144,7 +142,7 @@ TEST(TrackedSequence, TheDecoyNeverCapturesTheTrack) {
     worst = std::max(worst, std::hypot(c[0] - (*t.truth[i].center_px)[0], c[1] - (*t.truth[i].center_px)[1]));
   }
   if (std::getenv("LDY_PRINT_FIGURES")) std::printf("[figures] decoy: worst centre error %.2f px\n", worst);
-  EXPECT_LT(worst, 10.0);               // measured 2.54 px
+  EXPECT_LT(worst, 1.0);                // measured 0.07 px (2.54 before the pattern fit)
   EXPECT_GE(t.summary.recall(), 0.9);   // measured 1.000
 }
 
