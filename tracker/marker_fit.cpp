@@ -260,14 +260,19 @@ double radial_score(const Level& level, double cx, double cy, double s, bool fin
     return d;
   }();
   const int stride = fine ? 1 : 2;
+  // Samples off the frame are left out (a near sheet leaves the frame), but
+  // each circle needs most of its samples.
   auto ring_mean = [&](double radius, double* mean) {
     double sum = 0.0;
+    int count = 0;
     for (int j = 0; j < kAngles; j += stride) {
       double value = 0.0;
-      if (!level.sample(cx + radius * s * directions[j][0], cy - radius * s * directions[j][1], &value)) return false;
+      if (!level.sample(cx + radius * s * directions[j][0], cy - radius * s * directions[j][1], &value)) continue;
       sum += value;
+      ++count;
     }
-    *mean = sum * stride / kAngles;
+    if (2 * count * stride < kAngles) return false;
+    *mean = sum / count;
     return true;
   };
   double bright = 0.0, dark = 0.0, m = 0.0;
@@ -287,13 +292,24 @@ double radial_score(const Level& level, double cx, double cy, double s, bool fin
 double wedge_rotation(const Level& level, double cx, double cy, double s) {
   constexpr int kSamples = 360;
   std::vector<double> profile(kSamples, 0.0);
+  std::vector<char> on_frame(kSamples, 0);
+  double sum = 0.0;
+  int count = 0;
   for (int i = 0; i < kSamples; ++i) {
     const double a = i * kDeg;
     double ring = 0.0, disc = 0.0;
-    level.sample(cx + 0.19 * s * std::cos(a), cy - 0.19 * s * std::sin(a), &ring);
-    level.sample(cx + 0.39 * s * std::cos(a), cy - 0.39 * s * std::sin(a), &disc);
-    profile[i] = ring - disc;
+    if (level.sample(cx + 0.19 * s * std::cos(a), cy - 0.19 * s * std::sin(a), &ring) &&
+        level.sample(cx + 0.39 * s * std::cos(a), cy - 0.39 * s * std::sin(a), &disc)) {
+      profile[i] = ring - disc;
+      on_frame[i] = 1;
+      sum += profile[i];
+      ++count;
+    }
   }
+  // Off the frame (a near sheet cut by its edge): the profile's mean, which
+  // favours no angle.
+  for (int i = 0; i < kSamples; ++i)
+    if (!on_frame[i]) profile[i] = count ? sum / count : 0.0;
   double window = 0.0;
   for (int i = 0; i < 45; ++i) window += profile[i];
   double best = window;

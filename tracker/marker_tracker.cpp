@@ -108,6 +108,22 @@ TrackResult MarkerTracker::process(const cv::Mat& bgr, double time_s) {
       chosen_detection = d;
       break;
     }
+    // The network missed a held marker large enough for the fit: where the
+    // fit finds the pattern, wedge and all, at the prediction, that is the
+    // measurement (a near sheet half out of the frame, which the network
+    // no longer boxes).
+    const double predicted_size = kalman_.size();
+    if (!chosen_detection && tracking && options_.checker == CheckerMode::kV2 && options_.fit_small_markers &&
+        predicted_size >= options_.fit_on_miss_px) {
+      // A box 1.3 times the prediction: the fit then searches sheets of 0.9 to
+      // 1.3 times its size, and a near marker grows faster than predicted.
+      const Eigen::Vector2d c = kalman_.centre();
+      const double half = 0.65 * predicted_size;
+      const std::array<double, 4> predicted{c.x() - half, c.y() - half, c.x() + half, c.y() + half};
+      const MarkerFit fit =
+          fit_marker(gray_mean(bgr, marker_fit_region(predicted, bgr.size()), gray_), predicted, options_.fit);
+      if (fit.found && fit.direction_deg) chosen_detection = ImageDetection{predicted, 0.0};
+    }
   } else {
     // Acquire. A candidate is verified on a crop at native resolution: the
     // verified box must be the candidate, not a neighbour in its crop, and a

@@ -46,6 +46,10 @@ struct TrackerOptions {
   // row is dropped (a decoy).
   double wedge_required_px = 20.0;
   int decoy_drop_frames = 6;
+  // When the network misses a held marker at least this large, the pattern
+  // fit at the prediction is tried; with the wedge found, it is the frame's
+  // measurement.
+  double fit_on_miss_px = 40.0;
   // Acquisition at native resolution (tracker/ring_proposals.h): each frame
   // the best few ring proposals not yet rejected are verified on crops; the
   // squashed full frame is searched only after this many frames in a row
