@@ -221,11 +221,6 @@ MethodMetrics evaluate(const std::string& name, const std::vector<annotations::F
       if (!visible) continue;
       ++g.marker_frames;
       if (t.altitude_m) g.found_by_altitude.emplace_back(*t.altitude_m, has_box && overlap > 0.5);
-      if (p && p->record.center_px && t.center_px) {
-        g.center_errors_px.push_back(std::hypot((*p->record.center_px)[0] - (*t.center_px)[0],
-                                                (*p->record.center_px)[1] - (*t.center_px)[1]));
-        g.center_error_altitudes_m.push_back(t.altitude_m.value_or(kNaN));
-      }
       WidthBand* band = nullptr;
       if (t.marker_width_px)
         for (WidthBand& b : g.bands)
@@ -233,6 +228,8 @@ MethodMetrics evaluate(const std::string& name, const std::vector<annotations::F
       if (p && p->record.center_px && t.center_px) {
         const double e = std::hypot((*p->record.center_px)[0] - (*t.center_px)[0],
                                     (*p->record.center_px)[1] - (*t.center_px)[1]);
+        g.center_errors_px.push_back(e);
+        g.center_error_altitudes_m.push_back(t.altitude_m.value_or(kNaN));
         if (band) band->center_errors_px.push_back(e);
       }
       if (p && p->record.center_px && t.direction_deg) {

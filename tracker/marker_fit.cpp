@@ -125,19 +125,19 @@ std::vector<ModelPoint> model_points(double spacing, double margin, double sigma
   return points;
 }
 
-// Gray = k0 + k1 white + k2 grey, by weighted least squares (k2 held near
-// the ink's share when no grey corner is sampled).
+// Gray = k0 + k1 white + k2 grey, by least squares over the valid samples
+// (k2 held near the ink's share when no grey corner is sampled).
 Eigen::Vector3d fit_inks(const std::vector<ModelPoint>& points, const std::vector<double>& values,
-                         const std::vector<double>& weights, const std::vector<char>& valid) {
+                         const std::vector<char>& valid) {
   Eigen::Matrix3d A = Eigen::Matrix3d::Zero();
   Eigen::Vector3d b = Eigen::Vector3d::Zero();
   double count = 0.0;
   for (size_t i = 0; i < points.size(); ++i) {
     if (!valid[i]) continue;
     const Eigen::Vector3d x(1.0, points[i].white, points[i].grey);
-    A += weights[i] * x * x.transpose();
-    b += weights[i] * values[i] * x;
-    count += weights[i];
+    A += x * x.transpose();
+    b += values[i] * x;
+    count += 1.0;
   }
   // A weak prior: dark grey (0.18) sits at a sixth of the way from black
   // (0.04) to white (0.85) in reflectance.
@@ -163,7 +163,7 @@ FitState evaluate(const Level& level, const std::vector<ModelPoint>& points, con
   FitState state;
   state.pose = pose;
   const PoseMap map(pose);
-  std::vector<double> values(points.size()), weights(points.size(), 1.0);
+  std::vector<double> values(points.size());
   std::vector<char> valid(points.size(), 0);
   for (size_t i = 0; i < points.size(); ++i) {
     const Eigen::Vector2d x = map.at(points[i].u, points[i].v);
@@ -171,7 +171,7 @@ FitState evaluate(const Level& level, const std::vector<ModelPoint>& points, con
     state.valid += valid[i];
   }
   if (state.valid < 16) return state;
-  state.inks = fit_inks(points, values, weights, valid);
+  state.inks = fit_inks(points, values, valid);
   std::vector<double> residuals;
   residuals.reserve(points.size());
   for (size_t i = 0; i < points.size(); ++i)
@@ -190,7 +190,7 @@ FitState evaluate(const Level& level, const std::vector<ModelPoint>& points, con
 // are solved linearly at every step.
 FitState refine(const Level& level, const std::vector<ModelPoint>& points, Pose pose, int iterations) {
   const size_t n = points.size();
-  std::vector<double> values(n), gx(n), gy(n), weights(n, 1.0);
+  std::vector<double> values(n), gx(n), gy(n);
   std::vector<char> valid(n);
   Eigen::Vector3d inks = Eigen::Vector3d::Zero();
   for (int it = 0; it < iterations; ++it) {
@@ -203,8 +203,7 @@ FitState refine(const Level& level, const std::vector<ModelPoint>& points, Pose 
       count += valid[i];
     }
     if (count < static_cast<int>(0.5 * n) || count < 16) break;
-    std::fill(weights.begin(), weights.end(), 1.0);
-    inks = fit_inks(points, values, weights, valid);
+    inks = fit_inks(points, values, valid);
     std::vector<double> residuals(n, 0.0), magnitudes;
     magnitudes.reserve(n);
     for (size_t i = 0; i < n; ++i) {

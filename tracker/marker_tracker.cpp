@@ -55,6 +55,8 @@ void MarkerTracker::reset() {
 
 TrackResult MarkerTracker::process(const cv::Mat& bgr, double time_s) {
   const auto start = Clock::now();
+  // The pattern fit belongs to the ldy mode (Profile Checker v2) only.
+  const bool fit_enabled = options_.checker == CheckerMode::kV2 && options_.fit_small_markers;
   TrackResult result;
   auto t = Clock::now();
   const double dt = last_time_s_ ? time_s - *last_time_s_ : 0.0;
@@ -91,6 +93,7 @@ TrackResult MarkerTracker::process(const cv::Mat& bgr, double time_s) {
 
   t = Clock::now();
   std::optional<ImageDetection> chosen_detection;
+  std::optional<MarkerFit> fit_at_prediction;  // the fit that stood in for a missed detection
   if (tracking || options_.full_frame_every_frame) {
     const std::vector<ImageDetection> detections = detector_.detect(bgr, window, input_size);
     // The best detection that passes the gate (the plain flow: the best one).
@@ -113,8 +116,7 @@ TrackResult MarkerTracker::process(const cv::Mat& bgr, double time_s) {
     // measurement (a near sheet half out of the frame, which the network
     // no longer boxes).
     const double predicted_size = kalman_.size();
-    if (!chosen_detection && tracking && options_.checker == CheckerMode::kV2 && options_.fit_small_markers &&
-        predicted_size >= options_.fit_on_miss_px) {
+    if (!chosen_detection && tracking && fit_enabled && predicted_size >= options_.fit_on_miss_px) {
       // A box 1.3 times the prediction: the fit then searches sheets of 0.9 to
       // 1.3 times its size, and a near marker grows faster than predicted.
       const Eigen::Vector2d c = kalman_.centre();
@@ -122,7 +124,10 @@ TrackResult MarkerTracker::process(const cv::Mat& bgr, double time_s) {
       const std::array<double, 4> predicted{c.x() - half, c.y() - half, c.x() + half, c.y() + half};
       const MarkerFit fit =
           fit_marker(gray_mean(bgr, marker_fit_region(predicted, bgr.size()), gray_), predicted, options_.fit);
-      if (fit.found && fit.direction_deg) chosen_detection = ImageDetection{predicted, 0.0};
+      if (fit.found && fit.direction_deg) {
+        chosen_detection = ImageDetection{predicted, 0.0};
+        fit_at_prediction = fit;
+      }
     }
   } else {
     // Acquire. A candidate is verified on a crop at native resolution: the
@@ -130,7 +135,6 @@ TrackResult MarkerTracker::process(const cv::Mat& bgr, double time_s) {
     // decoy (the rings without the wedge) can look as confident as the
     // marker, so where a box is large enough to show it, the direction wedge
     // found by Profile Checker v2 outranks any confidence.
-    const bool fit_enabled = options_.checker == CheckerMode::kV2 && options_.fit_small_markers;
     struct Verified {
       ImageDetection detection;
       double score;  // confidence, + 1 where the wedge was found
@@ -245,7 +249,7 @@ TrackResult MarkerTracker::process(const cv::Mat& bgr, double time_s) {
     const bool large = (b[2] - b[0]) >= options_.large_box_px && (b[3] - b[1]) >= options_.large_box_px;
     std::optional<double> measured_direction;
     double direction_noise_deg = 0.0;
-    const bool use_fit = options_.checker == CheckerMode::kV2 && options_.fit_small_markers &&
+    const bool use_fit = fit_enabled &&
                          std::min(b[2] - b[0], b[3] - b[1]) >= options_.fit.min_box_px;
     // One gray region for both: the fit reads more around the box.
     t = Clock::now();
@@ -266,7 +270,7 @@ TrackResult MarkerTracker::process(const cv::Mat& bgr, double time_s) {
     std::optional<double> fitted_extent;  // the sheet's axis-aligned extent, px, where fitted
     if (use_fit) {
       t = Clock::now();
-      const MarkerFit fit = fit_marker(*gray, b, options_.fit);
+      const MarkerFit fit = fit_at_prediction ? *fit_at_prediction : fit_marker(*gray, b, options_.fit);
       result.times.profile_ms += ms_since(t);
       fitted = fit.found && std::hypot(fit.center_px[0] - box_centre.x(), fit.center_px[1] - box_centre.y()) <
                                 0.25 * std::max(b[2] - b[0], b[3] - b[1]);
