@@ -51,6 +51,7 @@ add_subdirectory(scenes)
 add_subdirectory(tracker)
 add_subdirectory(training)
 add_subdirectory(evaluation)
+add_subdirectory(landing)
 add_subdirectory(tools)
 
 if(LDY_BUILD_TESTS)

@@ -51,23 +51,30 @@ void write_plot(const LinePlot& plot, const std::string& path) {
   const int width = 900, height = 560, left = 80, right = 210, top = 50, bottom = 70;
   cv::Mat image(height, width, CV_8UC3, cv::Scalar(255, 255, 255));
   const int pw = width - left - right, ph = height - top - bottom;
-  const double x_range = plot.x_max - plot.x_min > 0 ? plot.x_max - plot.x_min : 1.0;
-  const double y_range = plot.y_max - plot.y_min > 0 ? plot.y_max - plot.y_min : 1.0;
+  double x_min = plot.x_min, x_max = plot.x_max, y_min = plot.y_min, y_max = plot.y_max;
+  if (plot.equal_scale && x_max > x_min && y_max > y_min) {
+    const double per_px = std::max((x_max - x_min) / pw, (y_max - y_min) / ph);
+    const double xc = 0.5 * (x_min + x_max), yc = 0.5 * (y_min + y_max);
+    x_min = xc - 0.5 * per_px * pw, x_max = xc + 0.5 * per_px * pw;
+    y_min = yc - 0.5 * per_px * ph, y_max = yc + 0.5 * per_px * ph;
+  }
+  const double x_range = x_max - x_min > 0 ? x_max - x_min : 1.0;
+  const double y_range = y_max - y_min > 0 ? y_max - y_min : 1.0;
   auto to_px = [&](double x, double y) {
-    return cv::Point2d(left + (x - plot.x_min) / x_range * pw, top + ph - (y - plot.y_min) / y_range * ph);
+    return cv::Point2d(left + (x - x_min) / x_range * pw, top + ph - (y - y_min) / y_range * ph);
   };
   const cv::Scalar ink(40, 40, 40), grid(225, 225, 225);
   const int font = cv::FONT_HERSHEY_SIMPLEX;
   // Grid, ticks and numbers.
   const double xs = nice_step(x_range), ys = nice_step(y_range);
-  for (double x = std::ceil(plot.x_min / xs) * xs; x <= plot.x_max + 1e-9; x += xs) {
-    const cv::Point2d p = to_px(x, plot.y_min);
+  for (double x = std::ceil(x_min / xs) * xs; x <= x_max + 1e-9; x += xs) {
+    const cv::Point2d p = to_px(x, y_min);
     cv::line(image, {static_cast<int>(p.x), top}, {static_cast<int>(p.x), top + ph}, grid, 1);
     cv::line(image, p, p + cv::Point2d(0, 5), ink, 1);
     cv::putText(image, tick_text(x), p + cv::Point2d(-10, 22), font, 0.45, ink, 1, cv::LINE_AA);
   }
-  for (double y = std::ceil(plot.y_min / ys) * ys; y <= plot.y_max + 1e-9; y += ys) {
-    const cv::Point2d p = to_px(plot.x_min, y);
+  for (double y = std::ceil(y_min / ys) * ys; y <= y_max + 1e-9; y += ys) {
+    const cv::Point2d p = to_px(x_min, y);
     cv::line(image, {left, static_cast<int>(p.y)}, {left + pw, static_cast<int>(p.y)}, grid, 1);
     cv::line(image, p, p - cv::Point2d(5, 0), ink, 1);
     cv::putText(image, tick_text(y), p + cv::Point2d(-44, 5), font, 0.45, ink, 1, cv::LINE_AA);
@@ -88,7 +95,7 @@ void write_plot(const LinePlot& plot, const std::string& path) {
     for (size_t i = 0; i < series.x.size(); ++i) {
       if (!std::isfinite(series.y[i]) || !std::isfinite(series.x[i])) continue;
       const cv::Point2d p = to_px(series.x[i], series.y[i]) - cv::Point2d(left, top);
-      if (i > 0 && std::isfinite(series.y[i - 1]) && std::isfinite(series.x[i - 1]))
+      if (series.lines && i > 0 && std::isfinite(series.y[i - 1]) && std::isfinite(series.x[i - 1]))
         cv::line(area, to_px(series.x[i - 1], series.y[i - 1]) - cv::Point2d(left, top), p, colour, 2, cv::LINE_AA);
       if (plot.markers) cv::circle(area, p, 3, colour, cv::FILLED, cv::LINE_AA);
     }

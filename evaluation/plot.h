@@ -10,6 +10,7 @@ namespace ldy::evaluation {
 struct Series {
   std::string name;
   std::vector<double> x, y;  // NaN y values leave a gap
+  bool lines = true;          // false: points only (a scatter)
 };
 
 struct LinePlot {
@@ -17,6 +18,7 @@ struct LinePlot {
   std::vector<Series> series;
   double x_min = 0, x_max = 1, y_min = 0, y_max = 1;  // axis ranges
   bool markers = true;
+  bool equal_scale = false;  // widen one axis's range so that a unit is as long on both
 };
 
 // Writes a PNG atomically; throws std::runtime_error naming the file.

@@ -24,6 +24,8 @@ enum class RandomStream : uint32_t {
   kShutterTime = 10,
   kTrainingSample = 11,   // training crops and augmentation (training/)
   kTrainingOrder = 12,    // which image a training sample uses
+  kLandingSensors = 13,   // the landing drone's height, velocity and compass errors (landing/)
+  kLandingStart = 14,     // a landing run's start offset (landing/)
 };
 
 // Four raw 32-bit words for the counter (a, b, c) under (seed, stream).
@@ -42,6 +44,13 @@ inline std::array<double, 4> philox_uniform4(uint64_t seed, RandomStream stream,
   const auto w = philox_words(seed, stream, a, b, c);
   constexpr double kScale = 1.0 / 4294967296.0;
   return {w[0] * kScale, w[1] * kScale, w[2] * kScale, w[3] * kScale};
+}
+
+// The seed of member `index` of a family of sequences (ldy generate's
+// sequences, ldy land's runs) drawn from a base seed.
+inline uint64_t sequence_seed(uint64_t base, int index) {
+  const auto w = philox_words(base, RandomStream::kSequenceSeed, uint32_t(index), 0, 0);
+  return (uint64_t(w[0]) << 32) | w[1];
 }
 
 // philox_words for n counters at once: lane k's counter is (a, b[k], c[k])

@@ -228,7 +228,8 @@ FrameExposure FrameRenderer::exposure(int frame) const {
       // settling from an initial error with a lag.
       double metered = 0.18 * horizontal_lux_ / M_PI;
       if (d.atmosphere.fog_visibility_m > 0.0) {
-        const double through = std::exp(-3.912 * d.trajectory.altitude_m(frame) / d.atmosphere.fog_visibility_m);
+        const double altitude = camera(frame).pose().position_world.z();
+        const double through = std::exp(-3.912 * altitude / d.atmosphere.fog_visibility_m);
         metered = metered * through + luminance(airlight_) * (1.0 - through);
       }
       const double target = std::log2(12.5 * n2 / metered);
@@ -252,8 +253,13 @@ FrameExposure FrameRenderer::exposure(int frame) const {
   return out;
 }
 
+FrameRenderer::FrameRenderer(const RayScene& scene, CameraPath path) : FrameRenderer(scene) {
+  path_ = std::move(path);
+}
+
 PinholeCamera FrameRenderer::camera_at(double time_s) const {
   const SceneDescription& d = scene_.description();
+  if (path_) return PinholeCamera(d.camera, path_(time_s));
   CameraPose pose = d.camera_pose_at(time_s);
   if (wind_.active()) {
     const CameraJitter j = wind_.at(time_s);

@@ -4,6 +4,7 @@
 #pragma once
 
 #include <cstdint>
+#include <functional>
 #include <vector>
 
 #include "render/camera.h"
@@ -46,9 +47,17 @@ struct MotionTable {
   alignas(64) float delta[12][kSegments] = {};
 };
 
+// Where the camera is at a time (seconds since frame 0). The closed-loop
+// landing (landing/) renders its simulated drone's camera this way.
+using CameraPath = std::function<CameraPose(double time_s)>;
+
 class FrameRenderer {
  public:
+  // The camera follows the scene's trajectory, with its wind jitter.
   explicit FrameRenderer(const RayScene& scene);
+  // The camera follows `path` (which includes any wind): frame f is exposed
+  // around f / trajectory.fps, as always.
+  FrameRenderer(const RayScene& scene, CameraPath path);
 
   // Renders one frame on the calling thread's TBB arena (its concurrency is the
   // --threads setting). The result is the same for any thread count.
@@ -73,6 +82,7 @@ class FrameRenderer {
   const RayScene& scene_;
   SkyLight sky_;
   WindModel wind_;
+  CameraPath path_;              // empty: the trajectory and wind_
   double horizontal_lux_ = 1.0;  // sun and sky on a horizontal plane
   Rgb balance_ = Rgb::Ones();    // white balance
   Rgb airlight_;                 // fog's airlight radiance (cd/m^2)

@@ -4,10 +4,10 @@ configure_file(default_scene.h.in ${CMAKE_CURRENT_BINARY_DIR}/generated/tools/de
 set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/scenes/default.yaml)
 
 add_library(ldy_commands render_command.cpp dataset_command.cpp track_command.cpp eval_command.cpp
-            stress_command.cpp)
+            stress_command.cpp land_command.cpp)
 target_compile_definitions(ldy_commands PRIVATE LDY_VERSION="${PROJECT_VERSION}" LDY_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 target_include_directories(ldy_commands PUBLIC ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/generated)
-target_link_libraries(ldy_commands PUBLIC ldy_dataset ldy_tracker ldy_evaluation ldy_scenes ldy_render ldy_annotations
+target_link_libraries(ldy_commands PUBLIC ldy_dataset ldy_tracker ldy_landing ldy_evaluation ldy_scenes ldy_render ldy_annotations
                       PRIVATE TBB::tbb spdlog::spdlog OpenImageIO::OpenImageIO ${OpenCV_LIBS})
 target_include_directories(ldy_commands SYSTEM PRIVATE ${OpenCV_INCLUDE_DIRS})
 

@@ -63,11 +63,6 @@ std::string sequence_id(int index) {
   return buf;
 }
 
-uint64_t derive_seed(uint64_t base, int index) {
-  const auto w = render::philox_words(base, render::RandomStream::kSequenceSeed, uint32_t(index), 0, 0);
-  return (uint64_t(w[0]) << 32) | w[1];
-}
-
 // `count` frames spread evenly over the descent's `total`, first and last included.
 std::vector<int> spread_frames(int total, int count) {
   std::vector<int> frames;
@@ -107,7 +102,7 @@ std::vector<SequencePlan> make_plan(const GenerateOptions& o, uint64_t base_seed
     s.id = sequence_id(s.index);
     s.scene_path = groups[i].first;
     s.image_budget = groups[i].second;
-    s.seed = derive_seed(base_seed, s.index);
+    s.seed = render::sequence_seed(base_seed, s.index);
     scenes::LoadOptions load;
     load.seed = s.seed;
     s.scene = scenes::load_scene_file(s.scene_path, load);

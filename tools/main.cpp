@@ -11,6 +11,7 @@
 #include "tools/cli_checks.h"
 #include "tools/dataset_command.h"
 #include "tools/eval_command.h"
+#include "tools/land_command.h"
 #include "tools/render_command.h"
 #include "tools/stress_command.h"
 #include "tools/track_command.h"
@@ -148,6 +149,11 @@ int main(int argc, char** argv) {
   track_cmd->add_option("--slowdown", track.slowdown,
                         "--realtime: multiply the tracker's measured time per frame (a slower computer)")
       ->capture_default_str();
+  track_cmd->add_option("--latency", track.latency,
+                        "--realtime: a frame's cost is the measured time (clock) or the cost model's (model: "
+                        "tracker/cost_model.h, deterministic)")
+      ->capture_default_str()
+      ->check(CLI::IsMember({"clock", "model"}));
   track_cmd->add_flag("--quiet", track.quiet, "No summary");
 
   ldy::tools::EvalOptions eval;
@@ -185,6 +191,40 @@ int main(int argc, char** argv) {
                        "Also track each point in real time (ldy track --realtime), reported as <method>-rt");
   stress_cmd->add_flag("--quiet", stress.quiet, "No progress or tables");
 
+  ldy::tools::LandOptions land;
+  uint64_t land_seed = 0;
+  double land_altitude = 0, land_wind = 0, land_offset = 0, land_cover = 0;
+  CLI::App* land_cmd = app.add_subcommand(
+      "land", "Fly closed-loop landings: render at the simulated drone's pose, track, steer on the tracker's output");
+  land_cmd->add_option("--scene", land.scene_path, "Scene YAML: start, wind, light (default: the built-in descent)")
+      ->check(CLI::ExistingFile);
+  land_cmd->add_option("--out", land.out_dir, "Output folder (must be empty or absent)")->required();
+  land_cmd->add_option("--model", land.model, "lightDenseYOLO ONNX (default: the shipped model)");
+  land_cmd->add_option("--runs", land.runs, "Landings, each a member of the scene's family with its own seed")
+      ->check(ldy::tools::whole_number(1, 100000))
+      ->capture_default_str();
+  auto* land_seed_opt = land_cmd->add_option("--seed", land_seed, "Base seed of the runs (default: the scene's)")
+                            ->check(ldy::tools::whole_number(0, UINT64_MAX));
+  land_cmd->add_flag("--video", land.video, "Write each run's overlay video (run_NNN/overlay.mp4)");
+  auto* land_altitude_opt =
+      land_cmd->add_option("--start-altitude-m", land_altitude, "Start height, overriding the scene's (2-500)");
+  auto* land_wind_opt = land_cmd->add_option("--wind-mps", land_wind, "Mean wind, overriding the scene's (0-20)");
+  auto* land_offset_opt = land_cmd->add_option(
+      "--start-offset-m", land_offset, "Start anywhere in a disc of this radius around the marker (drawn per run)");
+  auto* land_cover_opt = land_cmd->add_option(
+      "--cover-at-m", land_cover, "A box covers the marker for --cover-s seconds once the drone is below this height");
+  land_cmd->add_option("--cover-s", land.cover_s, "How long the cover stays")->capture_default_str();
+  land_cmd->add_option("--latency", land.latency,
+                       "The tracker's latency: model (tracker/cost_model.h, deterministic) or clock (measured)")
+      ->capture_default_str()
+      ->check(CLI::IsMember({"model", "clock"}));
+  land_cmd->add_option("--max-time-s", land.max_time_s, "Simulated seconds before a run ends as timed out")
+      ->capture_default_str();
+  land_cmd->add_option("--threads", land.threads, "Render and detector threads")
+      ->check(ldy::tools::whole_number(1, ldy::tools::kMaxThreads))
+      ->capture_default_str();
+  land_cmd->add_flag("--quiet", land.quiet, "No progress lines");
+
   // CLI11 would only say that a subcommand is required.
   const std::string first = argc > 1 ? argv[1] : "";
   if (!first.empty() && first[0] != '-' &&
@@ -218,5 +258,15 @@ int main(int argc, char** argv) {
   if (stress_cmd->parsed()) return ldy::tools::run_stress(stress);
   if (eval_cmd->parsed()) return ldy::tools::run_eval(eval);
   if (track_cmd->parsed()) return ldy::tools::run_track(track);
+  if (land_cmd->parsed()) {
+    if (*land_seed_opt) land.seed = land_seed;
+    if (*land_altitude_opt) land.start_altitude_m = land_altitude;
+    if (*land_wind_opt) land.wind_mps = land_wind;
+    if (*land_offset_opt) land.start_offset_m = land_offset;
+    if (*land_cover_opt) land.cover_at_m = land_cover;
+    land.command_line = "ldy";
+    for (int i = 1; i < argc; ++i) land.command_line += std::string(" ") + argv[i];
+    return ldy::tools::run_land(land);
+  }
   return 0;
 }

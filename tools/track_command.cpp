@@ -15,7 +15,9 @@
 #include <opencv2/videoio.hpp>
 
 #include "annotations/atomic_file.h"
+#include "tools/overlay_writer.h"
 #include "tracker/baseline_trackers.h"
+#include "tracker/cost_model.h"
 #include "tracker/detector.h"
 #include "tracker/fiducial_detectors.h"
 #include "tracker/frame_source.h"
@@ -42,61 +44,6 @@ json optional_json(const std::optional<std::array<double, N>>& v) {
   return v ? json(*v) : json(nullptr);
 }
 
-// Writes overlay frames to a video (renamed into place when complete) or
-// to a folder of PNG images.
-class OverlayWriter {
- public:
-  OverlayWriter(const std::string& path, double fps) : path_(path), fps_(fps) {
-    const std::string ext = fs::path(path).extension().string();
-    is_video_ = ext == ".mp4" || ext == ".avi";
-    if (is_video_) {
-      tmp_ = (fs::path(path).parent_path() / ("." + fs::path(path).filename().string() + ".tmp" + ext)).string();
-    } else {
-      fs::create_directories(path);
-    }
-  }
-  ~OverlayWriter() {
-    if (writer_) {
-      writer_->release();
-      std::error_code ignored;
-      if (!finished_) fs::remove(tmp_, ignored);
-    }
-  }
-  void write(const cv::Mat& frame, const std::string& name) {
-    if (!is_video_) {
-      const std::string file = (fs::path(path_) / (fs::path(name).stem().string() + ".png")).string();
-      annotations::write_atomically(file, [&](const std::string& tmp) {
-        if (!cv::imwrite(tmp + ".png", frame)) throw std::runtime_error(file + ": cannot write");
-        fs::rename(tmp + ".png", tmp);
-      });
-      return;
-    }
-    if (!writer_) {
-      const int fourcc = fs::path(path_).extension() == ".avi" ? cv::VideoWriter::fourcc('M', 'J', 'P', 'G')
-                                                               : cv::VideoWriter::fourcc('m', 'p', '4', 'v');
-      writer_ = std::make_unique<cv::VideoWriter>(tmp_, fourcc, fps_, frame.size());
-      if (!writer_->isOpened()) throw std::runtime_error(path_ + ": cannot open a video writer");
-      size_ = frame.size();
-    }
-    if (frame.size() != size_) return;  // a dataset's sequences share one size; the source checks it
-    writer_->write(frame);
-  }
-  void finish() {
-    if (!writer_) return;
-    writer_->release();
-    std::error_code ec;
-    fs::rename(tmp_, path_, ec);
-    if (ec) throw std::runtime_error(path_ + ": cannot rename the video into place: " + ec.message());
-    finished_ = true;
-  }
-
- private:
-  std::string path_, tmp_;
-  double fps_;
-  bool is_video_ = false, finished_ = false;
-  std::unique_ptr<cv::VideoWriter> writer_;
-  cv::Size size_;
-};
 
 }  // namespace
 
@@ -119,22 +66,13 @@ std::string truth_summary_text(const tracker::TrackSummary& summary) {
 
 int run_track(const TrackOptions& options, tracker::TrackSummary* summary_out) {
   try {
-    tracker::TrackerOptions tracker_options;
+    const std::optional<tracker::TrackerOptions> ldy_options = tracker::tracker_options_for_method(options.method);
     const bool box_method = tracker::is_box_tracker(options.method);
     const bool fiducial_method = tracker::is_fiducial_method(options.method);
-    if (options.method == "ldy") {
-      tracker_options.checker = tracker::CheckerMode::kV2;
-    } else if (options.method == "ldy-pc2") {  // the paper's: v2 on large boxes, box centres below
-      tracker_options.checker = tracker::CheckerMode::kV2;
-      tracker_options.fit_small_markers = false;
-    } else if (options.method == "ldy-pc1") {
-      tracker_options.checker = tracker::CheckerMode::kV1;
-    } else if (options.method == "ldy-nopc") {
-      tracker_options.checker = tracker::CheckerMode::kNone;
-    } else if (!box_method && !fiducial_method) {
+    if (!ldy_options && !box_method && !fiducial_method)
       throw std::invalid_argument("--method must be one of ldy, ldy-pc2, ldy-pc1, ldy-nopc, kcf, csrt, mil, tld, medianflow, atm,"
                                   " apriltag, aruco; not '" + options.method + "'");
-    }
+    tracker::TrackerOptions tracker_options = ldy_options.value_or(tracker::TrackerOptions{});
     tracker_options.full_frame_every_frame = options.full_frame;
     if (options.threads < 1 || options.threads > kMaxThreads)
       throw std::invalid_argument("--threads must be from 1 to " + std::to_string(kMaxThreads));
@@ -142,6 +80,12 @@ int run_track(const TrackOptions& options, tracker::TrackSummary* summary_out) {
       throw std::invalid_argument("--fps must be a frame rate above 0 and at most 10000");
     if (!(options.slowdown > 0.0 && options.slowdown <= 1000.0))
       throw std::invalid_argument("--slowdown must be in (0, 1000]");
+    if (options.latency != "clock" && options.latency != "model")
+      throw std::invalid_argument("--latency must be clock or model, not '" + options.latency + "'");
+    const bool latency_model = options.latency == "model";
+    if (latency_model && !ldy_options)
+      throw std::invalid_argument("--latency model: the cost model covers the ldy methods only, not " + options.method);
+    const tracker::TrackerCostTable cost_table;
     cv::setNumThreads(options.threads);
     auto source = tracker::open_frame_source(options.input, options.fps);
     std::unique_ptr<tracker::Detector> detector;
@@ -222,7 +166,8 @@ int run_track(const TrackOptions& options, tracker::TrackSummary* summary_out) {
       tracker::TrackResult r;
       if (!skip) {
         r = step(frame);
-        clock.processed(frame.time_s, options.slowdown * r.times.total_ms / 1000.0);
+        const double cost_ms = latency_model ? tracker::frame_cost_ms(cost_table, r.work) : r.times.total_ms;
+        clock.processed(frame.time_s, options.slowdown * cost_ms / 1000.0);
       }
       json line = {{"image", frame.image},
                    {"frame", frame.frame},
@@ -245,6 +190,7 @@ int run_track(const TrackOptions& options, tracker::TrackSummary* summary_out) {
                      {"profile", r.times.profile_ms},
                      {"kalman", r.times.kalman_ms},
                      {"track", r.times.total_ms}}}};
+      if (marker_tracker && !skip) line["timing_ms"]["modelled"] = tracker::frame_cost_ms(cost_table, r.work);
       if (!frame.sequence.empty()) line["sequence"] = frame.sequence;
       lines += line.dump() + "\n";
       if (frame.truth)
@@ -267,8 +213,8 @@ int run_track(const TrackOptions& options, tracker::TrackSummary* summary_out) {
       std::printf("ldy track: %d frames of %s, %.1f frames/s (tracker only, %s)\n", summary.frames,
                   source->description().c_str(), summary.fps(), options.method.c_str());
       if (options.realtime)
-        std::printf("ldy track: real time (slowdown %g): %d of %d frames skipped (%.1f %%), each counted a miss\n",
-                    options.slowdown, summary.skipped, summary.frames,
+        std::printf("ldy track: real time (%s latency, slowdown %g): %d of %d frames skipped (%.1f %%), each counted a miss\n",
+                    latency_model ? "modelled" : "measured", options.slowdown, summary.skipped, summary.frames,
                     summary.frames ? 100.0 * summary.skipped / summary.frames : 0.0);
       if (source->has_truth()) std::printf("ldy track: %s\n", truth_summary_text(summary).c_str());
     }

@@ -24,6 +24,10 @@ struct TrackOptions {
   // measured time per frame (a computer that many times slower).
   bool realtime = false;
   double slowdown = 1.0;
+  // What a frame costs in real time: "clock", the measured time; "model",
+  // the cost model of tracker/cost_model.h (deterministic: the same frames
+  // are skipped on any machine, at any load).
+  std::string latency = "clock";
   bool quiet = false;
 };
 

@@ -10,6 +10,7 @@ add_library(ldy_tracker
   marker_tracker.cpp
   ring_proposals.cpp
   marker_fit.cpp
+  cost_model.cpp
   overlay.cpp
   track_metrics.cpp
   baseline_trackers.cpp

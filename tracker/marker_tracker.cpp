@@ -30,6 +30,23 @@ const cv::Mat& gray_mean(const cv::Mat& bgr, const cv::Rect& region, cv::Mat& gr
 
 }  // namespace
 
+std::optional<TrackerOptions> tracker_options_for_method(const std::string& method) {
+  TrackerOptions options;
+  if (method == "ldy") {
+    options.checker = CheckerMode::kV2;
+  } else if (method == "ldy-pc2") {  // the paper's: v2 on large boxes, box centres below
+    options.checker = CheckerMode::kV2;
+    options.fit_small_markers = false;
+  } else if (method == "ldy-pc1") {
+    options.checker = CheckerMode::kV1;
+  } else if (method == "ldy-nopc") {
+    options.checker = CheckerMode::kNone;
+  } else {
+    return std::nullopt;
+  }
+  return options;
+}
+
 const char* to_string(TrackState state) {
   switch (state) {
     case TrackState::kDetected: return "detected";
@@ -87,6 +104,16 @@ TrackResult MarkerTracker::process(const cv::Mat& bgr, double time_s) {
   }
   result.used_full_frame = input_size == options_.acquire_size;
 
+  // The expensive stages, each call noted for the cost model.
+  auto detect = [&](const cv::Rect& w, int size, double min_confidence = -1.0) {
+    result.work.detector_inputs.push_back(size);
+    return detector_.detect(bgr, w, size, min_confidence);
+  };
+  auto fit_in = [&](const cv::Mat& gray, const std::array<double, 4>& box) {
+    result.work.fit_boxes_px.push_back(std::max(box[2] - box[0], box[3] - box[1]));
+    return fit_marker(gray, box, options_.fit);
+  };
+
   auto centre_of = [](const ImageDetection& d) {
     return Eigen::Vector2d((d.bbox_px[0] + d.bbox_px[2]) / 2, (d.bbox_px[1] + d.bbox_px[3]) / 2);
   };
@@ -95,7 +122,7 @@ TrackResult MarkerTracker::process(const cv::Mat& bgr, double time_s) {
   std::optional<ImageDetection> chosen_detection;
   std::optional<MarkerFit> fit_at_prediction;  // the fit that stood in for a missed detection
   if (tracking || options_.full_frame_every_frame) {
-    const std::vector<ImageDetection> detections = detector_.detect(bgr, window, input_size);
+    const std::vector<ImageDetection> detections = detect(window, input_size);
     // The best detection that passes the gate (the plain flow: the best one).
     for (const ImageDetection& d : detections) {
       if (kalman_.initialised()) {
@@ -122,8 +149,7 @@ TrackResult MarkerTracker::process(const cv::Mat& bgr, double time_s) {
       const Eigen::Vector2d c = kalman_.centre();
       const double half = 0.65 * predicted_size;
       const std::array<double, 4> predicted{c.x() - half, c.y() - half, c.x() + half, c.y() + half};
-      const MarkerFit fit =
-          fit_marker(gray_mean(bgr, marker_fit_region(predicted, bgr.size()), gray_), predicted, options_.fit);
+      const MarkerFit fit = fit_in(gray_mean(bgr, marker_fit_region(predicted, bgr.size()), gray_), predicted);
       if (fit.found && fit.direction_deg) {
         chosen_detection = ImageDetection{predicted, 0.0};
         fit_at_prediction = fit;
@@ -141,7 +167,7 @@ TrackResult MarkerTracker::process(const cv::Mat& bgr, double time_s) {
     };
     auto verify = [&](const Eigen::Vector2d& centre, double size, int crop_input) -> std::optional<Verified> {
       const cv::Rect crop = square_around(centre, options_.crop_factor * size);
-      for (ImageDetection v : detector_.detect(bgr, crop, crop_input)) {
+      for (ImageDetection v : detect(crop, crop_input)) {
         if ((centre_of(v) - centre).norm() > std::max(8.0, size)) continue;
         if (v.confidence < options_.acquire_confidence) return std::nullopt;
         // A marker filling half the crop may be cut by it (a proposal's crop
@@ -149,7 +175,7 @@ TrackResult MarkerTracker::process(const cv::Mat& bgr, double time_s) {
         const double found = std::max(v.bbox_px[2] - v.bbox_px[0], v.bbox_px[3] - v.bbox_px[1]);
         if (found > 0.5 * crop.width) {
           const cv::Rect again = square_around(centre_of(v), options_.crop_factor * found);
-          for (const ImageDetection& w : detector_.detect(bgr, again, options_.crop_size))
+          for (const ImageDetection& w : detect(again, options_.crop_size))
             if ((centre_of(w) - centre_of(v)).norm() <= std::max(8.0, 0.5 * found)) {
               if (w.confidence >= options_.acquire_confidence) v = w;
               break;
@@ -159,7 +185,7 @@ TrackResult MarkerTracker::process(const cv::Mat& bgr, double time_s) {
         const auto& b = v.bbox_px;
         if (fit_enabled && std::min(b[2] - b[0], b[3] - b[1]) >= options_.fit.min_box_px) {
           // The wedge, found by the pattern fit from 12 px up.
-          const MarkerFit fit = fit_marker(gray_mean(bgr, marker_fit_region(b, bgr.size()), gray_), b, options_.fit);
+          const MarkerFit fit = fit_in(gray_mean(bgr, marker_fit_region(b, bgr.size()), gray_), b);
           const bool wedge = fit.found && fit.direction_deg;
           if (wedge) score += 1.0;
           if (!wedge && std::min(b[2] - b[0], b[3] - b[1]) >= options_.wedge_required_px) return std::nullopt;
@@ -167,6 +193,7 @@ TrackResult MarkerTracker::process(const cv::Mat& bgr, double time_s) {
           const double margin = 0.15 * std::max(b[2] - b[0], b[3] - b[1]);
           const cv::Rect region(static_cast<int>(b[0] - margin), static_cast<int>(b[1] - margin),
                                 static_cast<int>(b[2] - b[0] + 2 * margin), static_cast<int>(b[3] - b[1] + 2 * margin));
+          ++result.work.profile_checks;
           if (profile_checker_v2(gray_mean(bgr, region, gray_), b).direction_deg) score += 1.0;
         }
         return Verified{v, score};
@@ -184,6 +211,7 @@ TrackResult MarkerTracker::process(const cv::Mat& bgr, double time_s) {
                                        return frame_index_ - r.frame > options_.rejected_memory_frames;
                                      }),
                       rejected_.end());
+      ++result.work.ring_searches;
       const std::vector<RingProposal> proposals = proposer_.find(gray_mean(bgr, cv::Rect(0, 0, bgr.cols, bgr.rows), gray_));
       int tried = 0;
       for (const RingProposal& p : proposals) {
@@ -219,7 +247,7 @@ TrackResult MarkerTracker::process(const cv::Mat& bgr, double time_s) {
       // The paper's full frame, squashed to 320 x 320: its best candidates,
       // however weak, each verified on a crop.
       const std::vector<ImageDetection> candidates =
-          detector_.detect(bgr, window, input_size, options_.candidate_confidence);
+          detect(window, input_size, options_.candidate_confidence);
       for (int k = 0; k < std::min<int>(options_.acquire_candidates, static_cast<int>(candidates.size())); ++k) {
         const ImageDetection& c = candidates[k];
         const double size = 0.5 * ((c.bbox_px[2] - c.bbox_px[0]) + (c.bbox_px[3] - c.bbox_px[1]));
@@ -270,7 +298,7 @@ TrackResult MarkerTracker::process(const cv::Mat& bgr, double time_s) {
     std::optional<double> fitted_extent;  // the sheet's axis-aligned extent, px, where fitted
     if (use_fit) {
       t = Clock::now();
-      const MarkerFit fit = fit_at_prediction ? *fit_at_prediction : fit_marker(*gray, b, options_.fit);
+      const MarkerFit fit = fit_at_prediction ? *fit_at_prediction : fit_in(*gray, b);
       result.times.profile_ms += ms_since(t);
       fitted = fit.found && std::hypot(fit.center_px[0] - box_centre.x(), fit.center_px[1] - box_centre.y()) <
                                 0.25 * std::max(b[2] - b[0], b[3] - b[1]);
@@ -287,6 +315,7 @@ TrackResult MarkerTracker::process(const cv::Mat& bgr, double time_s) {
     }
     if (profile && !fitted) {
       t = Clock::now();
+      ++result.work.profile_checks;
       const ProfileResult checked =
           options_.checker == CheckerMode::kV2 ? profile_checker_v2(*gray, b) : profile_checker_v1(*gray, b);
       result.times.profile_ms += ms_since(t);
@@ -327,6 +356,7 @@ TrackResult MarkerTracker::process(const cv::Mat& bgr, double time_s) {
       last_marker_px_ = 0.0;
       TrackResult lost;
       lost.times = result.times;
+      lost.work = result.work;
       lost.used_full_frame = result.used_full_frame;
       lost.state = TrackState::kLost;
       ++frame_index_;

@@ -85,11 +85,25 @@ struct TrackerOptions {
   KalmanOptions kalman;
 };
 
+// The options of an ldy method name: ldy (the pattern fit and Profile
+// Checker v2), ldy-pc2 (the paper's: v2 on large boxes only), ldy-pc1,
+// ldy-nopc; nullopt for any other name.
+std::optional<TrackerOptions> tracker_options_for_method(const std::string& method);
+
 enum class TrackState { kDetected, kPredicted, kLost };
 const char* to_string(TrackState state);
 
 struct StageTimes {
   double preprocess_ms = 0, detect_ms = 0, profile_ms = 0, kalman_ms = 0, total_ms = 0;
+};
+
+// What the tracker did on a frame, for the latency cost model
+// (tracker/cost_model.h): each call of the expensive stages.
+struct TrackerWork {
+  std::vector<int> detector_inputs;    // the input side of each detector call
+  std::vector<double> fit_boxes_px;    // the box's longer side of each pattern fit
+  int ring_searches = 0;               // native-resolution ring proposal passes
+  int profile_checks = 0;              // Profile Checker v1/v2 runs
 };
 
 struct TrackResult {
@@ -104,6 +118,7 @@ struct TrackResult {
   bool used_full_frame = false;
   bool refined = false;                  // the Profile Checker or the pattern fit measured the centre
   StageTimes times;
+  TrackerWork work;
 };
 
 class MarkerTracker {

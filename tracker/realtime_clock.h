@@ -19,6 +19,8 @@ class RealtimeClock {
   }
   // The tracker spent cost_s on the frame that arrived at arrival_s.
   void processed(double arrival_s, double cost_s) { busy_until_s_ = std::max(busy_until_s_, arrival_s) + cost_s; }
+  // When the tracker is done with the last frame it took.
+  double busy_until_s() const { return busy_until_s_; }
   // A new stream (sequence) starts: nothing is pending.
   void restart() { busy_until_s_ = -std::numeric_limits<double>::infinity(); }
 
