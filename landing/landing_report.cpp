@@ -81,8 +81,7 @@ json summary_json(const LandingSummary& s) {
           {"frames_detected", s.frames_detected},
           {"start_altitude_m", s.start_altitude_m},
           {"start_offset_m", vec(s.start_offset_m)},
-          {"wind_mean_mps", s.wind_mean_mps},
-          {"wall_s", s.wall_s}};
+          {"wind_mean_mps", s.wind_mean_mps}};
 }
 
 Eigen::Vector2d offset_on_sheet(const RunRecord& run) {
@@ -139,36 +138,39 @@ void write_campaign_report(const std::vector<RunRecord>& runs, double sheet_side
                       {"heading_error_median_deg", st.heading_median_deg},
                       {"heading_error_max_deg", st.heading_max_deg},
                       {"time_to_land_median_s", st.time_median_s},
-                      {"wall_median_s", st.wall_median_s},
-                      {"wall_max_s", st.wall_max_s},
                       {"lost_events", st.lost_events},
                       {"max_tilt_deg", st.max_tilt_deg}};
   annotations::write_text_atomically((fs::path(out_dir) / "summary.json").string(),
                                      json{{"title", title}, {"stats", stats}, {"runs", all}}.dump(2) + "\n");
+  // Wall-clock times apart: everything else is the same for the same seed.
+  json walls = json::array();
+  for (const RunRecord& r : runs) walls.push_back({{"run", r.name}, {"wall_s", r.summary.wall_s}});
+  annotations::write_text_atomically(
+      (fs::path(out_dir) / "timing.json").string(),
+      json{{"wall_median_s", st.wall_median_s}, {"wall_max_s", st.wall_max_s}, {"runs", walls}}.dump(2) + "\n");
 
   std::string md = "# " + title + "\n\n```\n" + command + "\n```\n\n";
   char line[512];
   std::snprintf(line, sizeof line,
                 "| runs | landed | on the sheet | touchdown error median / p95 / max (cm) | heading error median / max "
-                "(deg) | time to land median (s) | lost-track events | highest tilt (deg) | wall clock median / max (s) |\n"
-                "|---|---|---|---|---|---|---|---|---|\n"
-                "| %d | %d | %d | %.1f / %.1f / %.1f | %.2f / %.2f | %.1f | %d | %.1f | %.1f / %.1f |\n\n",
+                "(deg) | time to land median (s) | lost-track events | highest tilt (deg) |\n"
+                "|---|---|---|---|---|---|---|---|\n"
+                "| %d | %d | %d | %.1f / %.1f / %.1f | %.2f / %.2f | %.1f | %d | %.1f |\n\n",
                 st.runs, st.landed, st.on_sheet, 100 * st.error_median_m, 100 * st.error_p95_m, 100 * st.error_max_m,
-                st.heading_median_deg, st.heading_max_deg, st.time_median_s, st.lost_events, st.max_tilt_deg,
-                st.wall_median_s, st.wall_max_s);
+                st.heading_median_deg, st.heading_max_deg, st.time_median_s, st.lost_events, st.max_tilt_deg);
   md += line;
   md += "| run | seed | outcome | start offset (m) | wind (m/s) | touchdown on the sheet x, y (cm) | error (cm) | heading "
-        "(deg) | time (s) | lost | skipped frames | wall (s) |\n|---|---|---|---|---|---|---|---|---|---|---|---|\n";
+        "(deg) | time (s) | lost | skipped frames |\n|---|---|---|---|---|---|---|---|---|---|---|\n";
   for (const RunRecord& r : runs) {
     const LandingSummary& s = r.summary;
     const Eigen::Vector2d o = offset_on_sheet(r);
     char heading[32] = "-";
     if (s.heading_error_deg) std::snprintf(heading, sizeof heading, "%.2f", *s.heading_error_deg);
-    std::snprintf(line, sizeof line, "| %s | %llu | %s | %.2f | %.1f | %.1f, %.1f | %.1f | %s | %.1f | %d | %d / %d | %.1f |\n",
+    std::snprintf(line, sizeof line, "| %s | %llu | %s | %.2f | %.1f | %.1f, %.1f | %.1f | %s | %.1f | %d | %d / %d |\n",
                   r.name.c_str(), static_cast<unsigned long long>(r.seed), to_string(s.outcome), s.start_offset_m.norm(),
                   s.wind_mean_mps, 100 * o.x(), 100 * o.y(), 100 * s.touchdown_error_m,
                   heading,
-                  s.time_s, s.lost_events, s.frames_skipped, s.frames, s.wall_s);
+                  s.time_s, s.lost_events, s.frames_skipped, s.frames);
     md += line;
   }
   annotations::write_text_atomically((fs::path(out_dir) / "landing.md").string(), md);
@@ -193,6 +195,18 @@ void write_campaign_report(const std::vector<RunRecord>& runs, double sheet_side
     }
   scatter.series.push_back(points);
   evaluation::write_plot(scatter, (fs::path(out_dir) / "touchdown.png").string());
+  // The same, zoomed to the points (at least +-10 cm), in centimetres.
+  double reach = 0.1;
+  for (size_t i = 0; i < points.x.size(); ++i) reach = std::max({reach, std::abs(points.x[i]), std::abs(points.y[i])});
+  evaluation::LinePlot zoom = scatter;
+  zoom.title = "Touchdown points, near the sheet's centre";
+  zoom.x_label = "sheet x (cm)";
+  zoom.y_label = "sheet y (cm)";
+  zoom.x_min = zoom.y_min = -120 * reach, zoom.x_max = zoom.y_max = 120 * reach;
+  zoom.series.erase(zoom.series.begin());  // the outline is off this scale
+  for (double& v : zoom.series[0].x) v *= 100;
+  for (double& v : zoom.series[0].y) v *= 100;
+  evaluation::write_plot(zoom, (fs::path(out_dir) / "touchdown-zoom.png").string());
 
   // Descent profiles: true height against time.
   evaluation::LinePlot profile;

@@ -15,6 +15,7 @@
 namespace ldy::landing {
 
 nlohmann::json frame_json(const LandingFrame& frame);
+// Everything but wall_s (which goes to timing.json): the same seed gives the same bytes.
 nlohmann::json summary_json(const LandingSummary& summary);
 
 struct RunRecord {
@@ -39,7 +40,8 @@ CampaignStats campaign_stats(const std::vector<RunRecord>& runs, double sheet_si
 Eigen::Vector2d offset_on_sheet(const RunRecord& run);
 
 // summary.json, landing.md, touchdown.png and descent.png in `out_dir`
-// (atomic writes). `command` is quoted in the markdown.
+// (atomic writes; the same for the same seed), and timing.json (the
+// wall-clock seconds of each run). `command` is quoted in the markdown.
 void write_campaign_report(const std::vector<RunRecord>& runs, double sheet_side_m, const std::string& out_dir,
                            const std::string& title, const std::string& command);
 

@@ -14,34 +14,46 @@ work=sets/landing-work
 out=docs/report/landing
 rm -rf "$work" && mkdir -p "$work"
 rm -rf "$out" && mkdir -p "$out"
-index="$out/README.md"
-{
-  echo "# Closed-loop landings"
-  echo
-  echo "\`RUNS=$runs bash scripts/landing-campaign.sh\` at $(git rev-parse --short HEAD), $(date -u +%Y-%m-%d)."
-  echo "Each row: $runs landings of \`ldy land --scene S --runs $runs --seed 2026 --start-altitude-m 50"
-  echo "--start-offset-m 5 --wind-mps W\`; the folders hold each condition's landing.md (every run),"
-  echo "summary.json, touchdown.png and descent.png."
-  echo
-  echo "| condition | wind (m/s) | runs | landed | on the sheet | touchdown error median / p95 / max (cm) | heading error median / max (deg) | time to land median (s) | lost-track events | highest tilt (deg) | wall clock median / max (s) |"
-  echo "|---|---|---|---|---|---|---|---|---|---|---|"
-} > "$index"
+conditions=()
 for condition in morning-far morning-close afternoon-far afternoon-close evening-far evening-close; do
   for wind in 0 4 7; do
     name="$condition-wind$wind"
     "$ldy" land --scene "scenes/$condition.yaml" --out "$work/$name" --runs "$runs" --seed 2026 \
       --start-altitude-m 50 --start-offset-m 5 --wind-mps "$wind" --quiet || true
     mkdir -p "$out/$name"
-    cp "$work/$name"/{landing.md,summary.json,touchdown.png,descent.png} "$out/$name/"
-    # The stats row of landing.md, after its header and separator.
-    row=$(grep -A2 '^| runs |' "$work/$name/landing.md" | tail -1)
-    echo "| [$condition]($name/landing.md) | $wind ${row}" >> "$index"
+    cp "$work/$name"/{landing.md,summary.json,timing.json,touchdown.png,touchdown-zoom.png,descent.png} "$out/$name/"
+    conditions+=("$name")
   done
 done
 "$ldy" land --scene scenes/afternoon-far.yaml --out "$work/covered" --runs 1 --seed 2026 --start-altitude-m 50 \
   --start-offset-m 5 --wind-mps 4 --cover-at-m 15 --cover-s 1 --quiet || true
 mkdir -p "$out/covered"
-cp "$work/covered"/{landing.md,summary.json,touchdown.png,descent.png} "$out/covered/"
-row=$(grep -A2 '^| runs |' "$work/covered/landing.md" | tail -1)
-echo "| [afternoon-far, marker covered 1 s at 15 m](covered/landing.md) | 4 ${row}" >> "$index"
+cp "$work/covered"/{landing.md,summary.json,timing.json,touchdown.png,touchdown-zoom.png,descent.png} "$out/covered/"
+conditions+=(covered)
+# The index: one row per folder, from its summary.json and timing.json.
+/usr/bin/python3 - "$out" "$runs" "$(git rev-parse --short HEAD)" "$(date -u +%Y-%m-%d)" "${conditions[@]}" <<'PY'
+import json, sys
+out, runs, commit, day, names = sys.argv[1], sys.argv[2], sys.argv[3], sys.argv[4], sys.argv[5:]
+lines = ["# Closed-loop landings", "",
+         f"`RUNS={runs} bash scripts/landing-campaign.sh` at {commit}, {day}. Each row is `ldy land --scene "
+         f"scenes/<condition>.yaml --runs {runs} --seed 2026 --start-altitude-m 50 --start-offset-m 5 --wind-mps W`; "
+         "the last adds `--cover-at-m 15 --cover-s 1` (one run). Each folder holds landing.md (every run), "
+         "summary.json, timing.json, touchdown.png, touchdown-zoom.png and descent.png.", "",
+         "| condition | wind (m/s) | runs | landed | on the sheet | touchdown error median / p95 / max (cm) | "
+         "heading error median / max (deg) | time to land median (s) | lost-track events | highest tilt (deg) | "
+         "wall clock median / max (s) |",
+         "|---|---|---|---|---|---|---|---|---|---|---|"]
+for name in names:
+    s = json.load(open(f"{out}/{name}/summary.json"))
+    t = json.load(open(f"{out}/{name}/timing.json"))
+    st = s["stats"]
+    wind = s["runs"][0]["wind_mean_mps"]
+    label = "afternoon-far, marker covered 1 s at 15 m" if name == "covered" else name.rsplit("-wind", 1)[0]
+    lines.append(f"| [{label}]({name}/landing.md) | {wind:g} | {st['runs']} | {st['landed']} | {st['on_sheet']} | "
+                 f"{100*st['touchdown_error_median_m']:.1f} / {100*st['touchdown_error_p95_m']:.1f} / "
+                 f"{100*st['touchdown_error_max_m']:.1f} | {st['heading_error_median_deg']:.2f} / "
+                 f"{st['heading_error_max_deg']:.2f} | {st['time_to_land_median_s']:.1f} | {st['lost_events']} | "
+                 f"{st['max_tilt_deg']:.1f} | {t['wall_median_s']:.1f} / {t['wall_max_s']:.1f} |")
+open(f"{out}/README.md", "w").write("\n".join(lines) + "\n")
+PY
 echo "wrote $out"

@@ -5,6 +5,7 @@
 #include <filesystem>
 #include <memory>
 
+#include <nlohmann/json.hpp>
 #include <opencv2/core/utility.hpp>
 #include <tbb/global_control.h>
 #include <tbb/task_arena.h>
@@ -128,6 +129,8 @@ int run_land(const LandOptions& options) {
       annotations::write_text_atomically((dir / "trajectory.jsonl").string(), lines);
       annotations::write_text_atomically((dir / "summary.json").string(),
                                          landing::summary_json(record.summary).dump(2) + "\n");
+      annotations::write_text_atomically((dir / "timing.json").string(),
+                                         nlohmann::json{{"wall_s", record.summary.wall_s}}.dump() + "\n");
       const landing::LandingSummary& s = record.summary;
       all_landed = all_landed && s.outcome == landing::Outcome::kLanded;
       if (!options.quiet)

@@ -79,9 +79,7 @@ TEST(Landing, TheSameSeedFliesTheSameTrajectory) {
     std::string lines;
     const LandingSummary s = fly_landing(sc, shipped_detector(), options,
                                          [&](const LandingFrame& f, const cv::Mat*) { lines += frame_json(f).dump() + "\n"; });
-    nlohmann::json j = summary_json(s);
-    j.erase("wall_s");
-    return lines + j.dump();
+    return lines + summary_json(s).dump();
   };
   const std::string first = fly(scene), second = fly(scene);
   EXPECT_EQ(first, second);
