@@ -5,6 +5,7 @@
 #include <cstring>
 #include <filesystem>
 #include <fstream>
+#include <iterator>
 #include <stdexcept>
 
 #include <unistd.h>
@@ -35,17 +36,34 @@ void write_atomically(const std::string& path,
   }
 }
 
-void write_text_atomically(const std::string& path, const std::string& text) {
+void write_bytes_atomically(const std::string& path, const void* data, size_t size) {
   write_atomically(path, [&](const std::string& tmp) {
     std::FILE* f = std::fopen(tmp.c_str(), "wb");
     if (!f) throw std::runtime_error(path + ": cannot open for writing: " + std::strerror(errno));
-    const size_t written = std::fwrite(text.data(), 1, text.size(), f);
+    errno = 0;
+    const size_t written = std::fwrite(data, 1, size, f);
+    int saved_errno = errno;
     const bool flushed = std::fflush(f) == 0 && ::fsync(fileno(f)) == 0;
-    const int saved_errno = errno;
+    if (saved_errno == 0) saved_errno = errno;
     const bool closed = std::fclose(f) == 0;
-    if (written != text.size() || !flushed || !closed)
-      throw std::runtime_error(path + ": write failed: " + std::strerror(saved_errno));
+    if (saved_errno == 0) saved_errno = errno;
+    if (written != size || !flushed || !closed)
+      throw std::runtime_error(path + ": write failed after " + std::to_string(written) + " of " +
+                               std::to_string(size) + " bytes: " +
+                               (saved_errno ? std::strerror(saved_errno) : "unknown error"));
   });
+}
+
+void copy_file_atomically(const std::string& from, const std::string& to) {
+  std::ifstream in(from, std::ios::binary);
+  if (!in) throw std::runtime_error(from + ": cannot open for reading: " + std::strerror(errno));
+  const std::string bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  if (in.bad()) throw std::runtime_error(from + ": read failed");
+  write_bytes_atomically(to, bytes.data(), bytes.size());
+}
+
+void write_text_atomically(const std::string& path, const std::string& text) {
+  write_bytes_atomically(path, text.data(), text.size());
 }
 
 }  // namespace ldy::annotations

@@ -1,5 +1,6 @@
 #include "annotations/frame_record.h"
 
+#include <cmath>
 #include <fstream>
 #include <sstream>
 #include <stdexcept>
@@ -23,7 +24,10 @@ void put(json& j, const char* key, const std::optional<T>& value) {
 
 double number(const json& j, const std::string& where, const std::string& field) {
   if (!j.is_number()) fail(where, field, "expected a number, got " + std::string(j.type_name()));
-  return j.get<double>();
+  const double v = j.get<double>();
+  // 1e309 parses as infinity; every field here is a finite measurement.
+  if (!std::isfinite(v)) fail(where, field, "not a finite number");
+  return v;
 }
 
 template <size_t N>
@@ -86,6 +90,10 @@ FrameRecord from_json(const json& j, const std::string& where) {
   if (auto t = optional_number(j, "time_s", where)) r.time_s = *t;
   r.center_px = optional_array<2>(j, "center_px", where);
   r.direction_deg = optional_number(j, "direction_deg", where);
+  // An angle in degrees, either convention ([0, 360) or (-180, 180]); 1e300
+  // used to be taken as a 0 deg error.
+  if (r.direction_deg && std::abs(*r.direction_deg) > 360.0)
+    fail(where, "direction_deg", std::to_string(*r.direction_deg) + " is not an angle in degrees (-360 to 360)");
   r.bbox_px = optional_array<4>(j, "bbox_px", where);
   if (auto v = optional_number(j, "visible_fraction", where)) {
     if (*v < 0.0 || *v > 1.0) fail(where, "visible_fraction", "must lie in [0, 1]");
@@ -126,7 +134,7 @@ std::vector<FrameRecord> read_records(const std::string& path) {
     json j;
     try {
       j = json::parse(line);
-    } catch (const json::parse_error& e) {
+    } catch (const json::exception& e) {  // parse_error, and out_of_range for 1e309
       throw std::runtime_error(where + ": not valid JSON: " + e.what());
     }
     records.push_back(from_json(j, where));

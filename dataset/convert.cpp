@@ -34,8 +34,7 @@ void link_or_copy(const fs::path& from, const fs::path& to) {
   std::error_code ec;
   fs::create_hard_link(from, to, ec);
   if (!ec) return;
-  fs::copy_file(from, to, ec);
-  if (ec) throw std::runtime_error(to.string() + ": cannot link or copy " + from.string() + ": " + ec.message());
+  annotations::copy_file_atomically(from.string(), to.string());
 }
 
 void make_dirs(const fs::path& p) {

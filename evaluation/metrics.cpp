@@ -57,7 +57,7 @@ std::vector<Prediction> read_predictions(const std::string& path) {
     nlohmann::json j;
     try {
       j = nlohmann::json::parse(line);
-    } catch (const nlohmann::json::parse_error& e) {
+    } catch (const nlohmann::json::exception& e) {  // parse_error, and out_of_range for 1e309
       throw std::runtime_error(where + ": not valid JSON (" + std::string(e.what()).substr(0, 80) + ")");
     }
     Prediction p;

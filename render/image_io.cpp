@@ -4,6 +4,7 @@
 #include <cmath>
 #include <stdexcept>
 
+#include <OpenImageIO/filesystem.h>
 #include <OpenImageIO/imageio.h>
 #include <tbb/parallel_for.h>
 
@@ -60,28 +61,23 @@ const char* image_extension(ImageFormat format) {
 
 void write_image_rgb8(const std::string& path, int width, int height,
                       const std::vector<uint8_t>& rgb, int jpeg_quality) {
-  // The temporary name keeps the extension so OIIO picks the right writer.
+  // Encoded in memory (OIIO's image writers do not all report a failed
+  // write: libpng's is printed and ignored), then written, checked and
+  // renamed into place by one function. The extension picks the writer.
   const auto dot = path.find_last_of('.');
   const std::string ext = dot == std::string::npos ? "" : path.substr(dot);
-  annotations::write_atomically(path, [&](const std::string& tmp_base) {
-    const std::string tmp = tmp_base + ext;
-    auto out = OIIO::ImageOutput::create(tmp);
-    if (!out) throw std::runtime_error(path + ": no image writer for this extension");
-    OIIO::ImageSpec spec(width, height, 3, OIIO::TypeDesc::UINT8);
-    spec.attribute("CompressionQuality", jpeg_quality);
-    spec.attribute("png:compressionLevel", 1);  // fastest: frames are large and noisy
-    spec.attribute("Software", "ldy");
-    if (!out->open(tmp, spec) || !out->write_image(OIIO::TypeDesc::UINT8, rgb.data()) ||
-        !out->close()) {
-      const std::string message = out->geterror();
-      std::remove(tmp.c_str());
-      throw std::runtime_error(path + ": cannot write image: " + message);
-    }
-    if (std::rename(tmp.c_str(), tmp_base.c_str()) != 0) {
-      std::remove(tmp.c_str());
-      throw std::runtime_error(path + ": cannot write image");
-    }
-  });
+  std::vector<unsigned char> encoded;
+  OIIO::Filesystem::IOVecOutput memory(encoded);
+  auto out = OIIO::ImageOutput::create("frame" + ext, &memory);
+  if (!out) throw std::runtime_error(path + ": no image writer for this extension");
+  if (!out->supports("ioproxy")) throw std::runtime_error(path + ": the " + ext + " writer cannot encode to memory");
+  OIIO::ImageSpec spec(width, height, 3, OIIO::TypeDesc::UINT8);
+  spec.attribute("CompressionQuality", jpeg_quality);
+  spec.attribute("png:compressionLevel", 1);  // fastest: frames are large and noisy
+  spec.attribute("Software", "ldy");
+  if (!out->open("frame" + ext, spec) || !out->write_image(OIIO::TypeDesc::UINT8, rgb.data()) || !out->close())
+    throw std::runtime_error(path + ": cannot encode image: " + out->geterror());
+  annotations::write_bytes_atomically(path, encoded.data(), encoded.size());
 }
 
 }  // namespace ldy::render

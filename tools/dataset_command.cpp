@@ -512,11 +512,15 @@ int run_merge(const std::string& out_dir, const std::vector<std::string>& shard_
     int copied = 0;
     for (const auto& [id, dir] : seen) {
       for (const char* ext : {".json", ".jsonl"})
-        fs::copy_file(dir / "sequences" / (id + ext), out / "sequences" / (id + ext));
+        annotations::copy_file_atomically((dir / "sequences" / (id + ext)).string(),
+                                          (out / "sequences" / (id + ext)).string());
       for (const auto& r : annotations::read_records((dir / "sequences" / (id + ".jsonl")).string())) {
         const std::string name = fs::path(r.image).filename().string();
-        fs::copy_file(dir / "JPEGImages" / name, out / "JPEGImages" / name);
-        fs::copy_file(dir / "Annotations" / (stem(name) + ".xml"), out / "Annotations" / (stem(name) + ".xml"));
+        // Checked, flushed and renamed into place: a full disk leaves no
+        // truncated image at its final name.
+        annotations::copy_file_atomically((dir / "JPEGImages" / name).string(), (out / "JPEGImages" / name).string());
+        annotations::copy_file_atomically((dir / "Annotations" / (stem(name) + ".xml")).string(),
+                                          (out / "Annotations" / (stem(name) + ".xml")).string());
         ++copied;
       }
     }

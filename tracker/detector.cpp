@@ -22,6 +22,8 @@ Detector::Detector(const std::string& onnx_path, DetectorOptions options) : impl
   impl_->path = onnx_path;
   impl_->options = options;
   if (!std::filesystem::exists(onnx_path)) throw std::runtime_error(onnx_path + ": model file not found");
+  if (!std::filesystem::is_regular_file(onnx_path))  // a folder used to fail with "basic_filebuf::underflow"
+    throw std::runtime_error(onnx_path + ": not a model file (an ONNX file is expected)");
   const OnnxSummary summary = read_onnx_summary(onnx_path);
   impl_->spec = NetworkSpec::from_metadata(summary.metadata, onnx_path);
   try {

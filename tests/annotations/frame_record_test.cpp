@@ -1,5 +1,8 @@
 #include "annotations/frame_record.h"
 
+#include <sys/resource.h>
+
+#include <csignal>
 #include <filesystem>
 #include <fstream>
 
@@ -57,6 +60,56 @@ TEST(FrameRecord, BrokenLineNamesFileLineAndField) {
   EXPECT_THROW(read_records(path.string()), std::runtime_error);
   std::ofstream(path) << "{\"frame\": 3}\n";
   EXPECT_THROW(read_records(path.string()), std::runtime_error);
+}
+
+TEST(FrameRecord, AnglesOutOfRangeAndInfinitiesNameTheLineAndField) {
+  const fs::path path = fresh_dir("angles") / "pred.jsonl";
+  auto error_of = [&](const std::string& text) {
+    std::ofstream(path) << text;
+    try {
+      read_records(path.string());
+    } catch (const std::runtime_error& e) {
+      return std::string(e.what());
+    }
+    return std::string();
+  };
+  // eval used to take 1e300 as a 0 deg error, and 1e309 (infinity) as a number.
+  std::string e = error_of("{\"image\": \"a.png\", \"direction_deg\": 10}\n{\"image\": \"b.png\", \"direction_deg\": 1e300}\n");
+  EXPECT_NE(e.find(path.string() + ":2: field 'direction_deg'"), std::string::npos) << e;
+  EXPECT_NE(e.find("not an angle"), std::string::npos) << e;
+  // 1e309 overflows the parser (nlohmann's out_of_range, which used to
+  // escape without the file and line).
+  e = error_of("{\"image\": \"a.png\"}\n{\"image\": \"b.png\", \"center_px\": [1e309, 2]}\n");
+  EXPECT_NE(e.find(path.string() + ":2: not valid JSON"), std::string::npos) << e;
+  EXPECT_NE(e.find("1e309"), std::string::npos) << e;
+  EXPECT_EQ(error_of("{\"image\": \"a.png\", \"direction_deg\": -179.5}\n{\"image\": \"b.png\", \"direction_deg\": 359.9}\n"), "");
+}
+
+TEST(AtomicFile, WriteBytesReportsAFileSizeLimitAndLeavesNothing) {
+  const fs::path dir = fresh_dir("bytes");
+  const std::string data(300000, 'x');
+  write_bytes_atomically((dir / "ok.bin").string(), data.data(), data.size());
+  EXPECT_EQ(fs::file_size(dir / "ok.bin"), data.size());
+  // A 100 KB file size limit (as `ulimit -f 100`), the signal ignored: the
+  // write fails with EFBIG, which must be an error naming the file.
+  struct rlimit old_limit;
+  ASSERT_EQ(::getrlimit(RLIMIT_FSIZE, &old_limit), 0);
+  const auto old_handler = std::signal(SIGXFSZ, SIG_IGN);
+  struct rlimit limit = old_limit;
+  limit.rlim_cur = 100 * 1024;
+  ASSERT_EQ(::setrlimit(RLIMIT_FSIZE, &limit), 0);
+  std::string message;
+  try {
+    write_bytes_atomically((dir / "big.bin").string(), data.data(), data.size());
+  } catch (const std::runtime_error& e) {
+    message = e.what();
+  }
+  ::setrlimit(RLIMIT_FSIZE, &old_limit);
+  std::signal(SIGXFSZ, old_handler);
+  EXPECT_NE(message.find((dir / "big.bin").string() + ": write failed"), std::string::npos) << message;
+  EXPECT_NE(message.find("File too large"), std::string::npos) << message;
+  EXPECT_FALSE(fs::exists(dir / "big.bin"));
+  for (const auto& entry : fs::directory_iterator(dir)) EXPECT_EQ(entry.path().filename(), "ok.bin");
 }
 
 TEST(AtomicFile, FailedWriteLeavesNothing) {

@@ -9,6 +9,7 @@
 
 #include "annotations/frame_record.h"
 #include "tests/test_files.h"
+#include "tests/test_process.h"
 
 namespace ldy::tools {
 namespace {
@@ -125,6 +126,33 @@ TEST(RenderCommand, UnwritableFolderIsAClearErrorAndLeavesNothing) {
   o.quiet = true;
   EXPECT_EQ(run_render(o), 1);
   EXPECT_FALSE(fs::exists(o.out_dir));
+}
+
+TEST(RenderCommand, AFileSizeLimitIsAnErrorNamingTheFrameAndLeavesNoTruncatedFrame) {
+  // Used to exit 0 with every PNG cut at 102,400 bytes (libpng's write
+  // error was printed and ignored), and `ldy validate` passed the set.
+  const std::string scene = write_scene("png_limit", "output: {format: png}\n");
+  for (const std::string command : {"render --frames 2 --out ", "generate --sequences 1 --frames 2 --quiet --out "}) {
+    const fs::path out = fresh("png_limit_out");
+    const testing::ProcessResult r = testing::run_command("(trap '' XFSZ; ulimit -f 100; " + std::string(LDY_BINARY) +
+                                                          " " + command + out.string() + " --scene " + scene + ")");
+    EXPECT_NE(r.status, 0) << command << r.output;
+    EXPECT_NE(r.output.find("00000.png: write failed"), std::string::npos) << r.output;  // frame_ or seq0000_
+    EXPECT_NE(r.output.find("File too large"), std::string::npos) << r.output;
+    // No frame at its final name is shorter than a whole PNG (its IEND chunk
+    // ends it), and no temporary file is left.
+    std::error_code ec;
+    if (fs::exists(out))
+      for (const auto& entry : fs::recursive_directory_iterator(out)) {
+        const std::string name = entry.path().filename().string();
+        EXPECT_EQ(name.find(".tmp"), std::string::npos) << entry.path();
+        if (entry.path().extension() == ".png") {
+          const std::string bytes = slurp(entry.path().string());
+          ASSERT_GE(bytes.size(), 12u);
+          EXPECT_EQ(bytes.substr(bytes.size() - 8, 4), "IEND") << entry.path();
+        }
+      }
+  }
 }
 
 TEST(RenderCommand, BuiltInDefaultSceneIsTheShippedFile) {

@@ -113,5 +113,47 @@ TEST(TrackCommand, RealtimeSkipsFramesWhenTheTrackerIsSlowerThanTheClock) {
   }
 }
 
+TEST(TrackCommand, ModelledLatencySkipsTheSameFramesEveryRun) {
+  namespace fs = std::filesystem;
+  const fs::path dir = testing::fresh_dir("track_modelled");
+  RenderOptions render;
+  render.scene_path = std::string(LDY_SOURCE_DIR) + "/tests/tracker/sequences/close.yaml";
+  render.out_dir = (dir / "frames").string();
+  render.frames = 12;
+  render.quiet = true;
+  ASSERT_EQ(run_render(render), 0);
+  TrackOptions track;
+  track.input = render.out_dir;
+  track.quiet = true;
+  track.realtime = true;
+  track.latency = "model";
+  track.slowdown = 3;  // a tracked crop's modelled ~27 ms becomes ~80 ms: over two frames of the clock
+  auto states = [&](const std::string& name) {
+    track.out = (dir / name).string();
+    tracker::TrackSummary summary;
+    EXPECT_EQ(run_track(track, &summary), 0);
+    std::ifstream in(track.out);
+    std::string line, out;
+    while (std::getline(in, line)) {
+      const auto j = nlohmann::json::parse(line);
+      out += j["state"].get<std::string>() + " ";
+      if (j["state"] != "skipped") {
+        EXPECT_GT(j["timing_ms"]["modelled"].get<double>(), 1.0);
+      }
+    }
+    EXPECT_GT(summary.skipped, 3);
+    EXPECT_LT(summary.skipped, 11);
+    return out;
+  };
+  const std::string first = states("a.jsonl");
+  EXPECT_EQ(states("b.jsonl"), first);
+  EXPECT_NE(first.find("skipped"), std::string::npos);
+  track.latency = "wall";
+  EXPECT_EQ(run_track(track), 1);  // clock or model only
+  track.latency = "model";
+  track.method = "csrt";
+  EXPECT_EQ(run_track(track), 1);  // the model covers the ldy methods only
+}
+
 }  // namespace
 }  // namespace ldy::tools

@@ -70,6 +70,9 @@ TEST(TrackerInputs, FramesOfTheWrongSizeAndEmptyFolders) {
 
 TEST(TrackerInputs, ModelsThatAreMissingCorruptOrNotLightDenseYolo) {
   EXPECT_NE(error_of([] { Detector d("/no/such/model.onnx"); }).find("not found"), std::string::npos);
+  // A folder used to fail with "basic_filebuf::underflow".
+  const std::string folder = ldy::testing::fresh_dir("model_folder").string();
+  EXPECT_NE(error_of([&] { Detector d(folder); }).find(folder + ": not a model file"), std::string::npos);
 
   const fs::path text = ldy::testing::fresh_path("text.onnx");
   std::ofstream(text) << "hello, I am not a model";
