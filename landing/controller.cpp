@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <cmath>
 
+#include "render/camera.h"
+
 namespace ldy::landing {
 
 namespace {
@@ -32,15 +34,19 @@ LandingController::LandingController(const ControllerOptions& options, const Cam
     : options_(options), camera_(camera) {}
 
 LandingController::Past LandingController::at(double time_s) const {
-  if (history_.empty()) return {time_s, odometry_, height_, yaw_};
+  if (history_.empty()) return {time_s, odometry_, height_, yaw_, camera_pitch_, camera_roll_};
   if (time_s <= history_.front().time_s) return history_.front();
   for (size_t i = 1; i < history_.size(); ++i)
     if (time_s <= history_[i].time_s) {
       const Past& a = history_[i - 1];
       const Past& b = history_[i];
       const double f = (time_s - a.time_s) / std::max(b.time_s - a.time_s, 1e-9);
-      return {time_s, a.odometry + (b.odometry - a.odometry) * f, a.height_m + (b.height_m - a.height_m) * f,
-              a.yaw_deg + wrap_deg(b.yaw_deg - a.yaw_deg) * f};
+      return {time_s,
+              a.odometry + (b.odometry - a.odometry) * f,
+              a.height_m + (b.height_m - a.height_m) * f,
+              a.yaw_deg + wrap_deg(b.yaw_deg - a.yaw_deg) * f,
+              a.camera_pitch_deg + (b.camera_pitch_deg - a.camera_pitch_deg) * f,
+              a.camera_roll_deg + (b.camera_roll_deg - a.camera_roll_deg) * f};
     }
   return history_.back();
 }
@@ -54,13 +60,14 @@ void LandingController::measure(const MarkerMeasurement& m) {
     return;
   }
   // Where the marker was, seen from where the drone was at the exposure:
-  // the image offset scaled by the measured height, turned by the compass.
+  // the pixel's ray, turned by the camera's attitude then (compass yaw and
+  // the gimbal's tilt), meets the ground at the measured height.
   const Past then = at(m.frame_time_s);
-  const double x = (m.center_px[0] - camera_.cx) / camera_.focal_px * then.height_m;  // image right, metres
-  const double y = (m.center_px[1] - camera_.cy) / camera_.focal_px * then.height_m;  // image down
-  const double yaw = then.yaw_deg / kDeg;
-  const Eigen::Vector2d right(std::cos(yaw), std::sin(yaw)), up(-std::sin(yaw), std::cos(yaw));
-  const Eigen::Vector2d seen = then.odometry + x * right - y * up;
+  const Eigen::Vector3d ray =
+      render::nadir_world_from_cam(then.yaw_deg, then.camera_pitch_deg, then.camera_roll_deg) *
+      Eigen::Vector3d((m.center_px[0] - camera_.cx) / camera_.focal_px, (m.center_px[1] - camera_.cy) / camera_.focal_px, 1.0);
+  if (ray.z() > -1e-3) return;  // at or above the horizon: not the ground
+  const Eigen::Vector2d seen = then.odometry + ray.head<2>() * (then.height_m / -ray.z());
   if (!marker_) {
     marker_ = seen;
   } else if ((seen - *marker_).norm() > std::max(options_.gate_min_m, options_.gate_ratio * then.height_m)) {
@@ -99,7 +106,9 @@ VelocityCommand LandingController::tick(double time_s, const NavigationReading& 
   now_ = time_s;
   height_ = nav.height_m;
   yaw_ = nav.yaw_deg;
-  history_.push_back({time_s, odometry_, height_, yaw_});
+  camera_pitch_ = nav.camera_pitch_deg;
+  camera_roll_ = nav.camera_roll_deg;
+  history_.push_back({time_s, odometry_, height_, yaw_, camera_pitch_, camera_roll_});
   while (history_.size() > 2 && history_.front().time_s < time_s - 3.0) history_.pop_front();
 
   VelocityCommand command;
@@ -107,7 +116,8 @@ VelocityCommand LandingController::tick(double time_s, const NavigationReading& 
   // Hover over the estimate (or where it is, without one).
   auto hold_over_estimate = [&] {
     if (!marker_) return;
-    Eigen::Vector2d v = options_.position_gain * (*marker_ - odometry_);
+    const double gain = height_ < options_.align_altitude_m ? options_.near_position_gain : options_.position_gain;
+    Eigen::Vector2d v = gain * (*marker_ - odometry_);
     if (v.norm() > options_.max_speed_mps) v *= options_.max_speed_mps / v.norm();
     command.velocity_mps.head<2>() = v;
   };

@@ -14,7 +14,8 @@
 //   gave_up  still none after give_up_after_s: hover, and say so.
 // The tracker's measurements arrive late (its latency); each is placed where
 // the drone was when the frame was exposed, by the velocity estimate's
-// odometry, so latency shifts nothing.
+// odometry, so latency shifts nothing; the pixel's ray is turned by the
+// camera's attitude then (compass yaw, the gimbal's reported tilt).
 #pragma once
 
 #include <array>
@@ -31,6 +32,10 @@ namespace ldy::landing {
 // Gains and limits, one place.
 struct ControllerOptions {
   double position_gain = 0.8;       // 1/s: horizontal speed per metre of offset
+  // Below align_altitude_m: stiffer, against the gusts' push in the last
+  // metres (at 0.8 the 7 m/s runs touched down 7 cm off, the error the
+  // controller saw but corrected too slowly).
+  double near_position_gain = 1.6;
   double max_speed_mps = 5.0;       // horizontal
   double cone_min_m = 0.3;          // descend only while the offset is below this ...
   double cone_ratio = 0.15;         // ... plus this share of the height
@@ -92,7 +97,7 @@ class LandingController {
   struct Past {
     double time_s;
     Eigen::Vector2d odometry;
-    double height_m, yaw_deg;
+    double height_m, yaw_deg, camera_pitch_deg, camera_roll_deg;
   };
   Past at(double time_s) const;  // interpolated in the recent history
 
@@ -101,7 +106,7 @@ class LandingController {
   Stage stage_ = Stage::kAcquire;
   double now_ = 0.0;
   Eigen::Vector2d odometry_ = Eigen::Vector2d::Zero();  // integrated velocity estimate
-  double yaw_ = 0.0, height_ = 0.0;
+  double yaw_ = 0.0, height_ = 0.0, camera_pitch_ = 0.0, camera_roll_ = 0.0;
   std::deque<Past> history_;
   std::optional<Eigen::Vector2d> marker_;  // in the odometry frame
   std::optional<double> target_yaw_deg_;

@@ -64,7 +64,7 @@ void DroneSimulator::step() {
   }
 }
 
-render::CameraPose DroneSimulator::camera_pose(const DroneState& state) const {
+Eigen::Vector2d DroneSimulator::camera_tilt_deg(const DroneState& state) const {
   const double yaw = state.yaw_deg / kDeg;
   const Eigen::Vector2d right(std::cos(yaw), std::sin(yaw)), up(-std::sin(yaw), std::cos(yaw));
   // Thrust toward the image's top pitches the nose down, which would turn
@@ -73,10 +73,14 @@ render::CameraPose DroneSimulator::camera_pose(const DroneState& state) const {
   const double share = 1.0 - stabilization_;
   const double pitch = -share * std::atan(state.thrust_mps2.dot(up) / kGravity) * kDeg;
   const double roll = -share * std::atan(state.thrust_mps2.dot(right) / kGravity) * kDeg;
+  return {gimbal_pitch_deg_ + pitch, gimbal_roll_deg_ + roll};
+}
+
+render::CameraPose DroneSimulator::camera_pose(const DroneState& state) const {
+  const Eigen::Vector2d tilt = camera_tilt_deg(state);
   render::CameraPose pose;
   pose.position_world = state.position_m;
-  pose.world_from_cam =
-      render::nadir_world_from_cam(state.yaw_deg, gimbal_pitch_deg_ + pitch, gimbal_roll_deg_ + roll);
+  pose.world_from_cam = render::nadir_world_from_cam(state.yaw_deg, tilt.x(), tilt.y());
   return pose;
 }
 
@@ -97,7 +101,7 @@ std::array<double, 4> NavigationSensors::normals(uint32_t channel) {
           r2 * std::sin(2 * M_PI * u[3])};
 }
 
-NavigationReading NavigationSensors::read(const DroneState& truth) {
+NavigationReading NavigationSensors::read(const DroneState& truth, const Eigen::Vector2d& camera_tilt_deg) {
   ++step_;
   const double dt = DroneSimulator::kStep;
   const auto n = normals(2), m = normals(3);
@@ -116,6 +120,9 @@ NavigationReading NavigationSensors::read(const DroneState& truth) {
                    : h + baro_bias_ + options_.baro_noise_m * n[1];
   r.velocity_mps = truth.velocity_mps + velocity_bias_ + options_.velocity_noise_mps * Eigen::Vector3d(n[2], n[3], m[3]);
   r.yaw_deg = std::remainder(truth.yaw_deg + compass_bias_, 360.0);
+  const auto g = normals(4);
+  r.camera_pitch_deg = camera_tilt_deg.x() + options_.gimbal_angle_noise_deg * g[0];
+  r.camera_roll_deg = camera_tilt_deg.y() + options_.gimbal_angle_noise_deg * g[1];
   return r;
 }
 

@@ -70,6 +70,9 @@ class DroneSimulator {
   // The camera's pose for a drone state: the gimbal looks down, keeps the
   // yaw, and lets through a share of the airframe's tilt (1 - stabilisation).
   render::CameraPose camera_pose(const DroneState& state) const;
+  // The camera's residual tilt in that pose (nadir_world_from_cam's pitch
+  // and roll, degrees): the fixed gimbal error plus the share of the tilt.
+  Eigen::Vector2d camera_tilt_deg(const DroneState& state) const;
 
  private:
   DroneLimits limits_;
@@ -96,12 +99,15 @@ struct NavigationOptions {
   double velocity_bias_mps = 0.02;        // slow bias, RMS per axis
   double velocity_bias_time_s = 20.0;
   double compass_bias_deg = 2.0;          // constant per run, RMS
+  double gimbal_angle_noise_deg = 0.1;    // the gimbal's attitude report (pitch, roll), white RMS
 };
 
 struct NavigationReading {
   double height_m = 0.0;                  // measured camera height above the ground
   Eigen::Vector3d velocity_mps = Eigen::Vector3d::Zero();  // estimated, world
   double yaw_deg = 0.0;                   // compass
+  double camera_pitch_deg = 0.0;          // the gimbal's report of the camera's residual tilt
+  double camera_roll_deg = 0.0;
 };
 
 // Seeded sensor errors: the reading at step k depends only on the seed and
@@ -109,8 +115,9 @@ struct NavigationReading {
 class NavigationSensors {
  public:
   NavigationSensors(const NavigationOptions& options, uint64_t seed);
-  // Called once per simulator step, in order.
-  NavigationReading read(const DroneState& truth);
+  // Called once per simulator step, in order; `camera_tilt_deg` is the
+  // camera's true residual pitch and roll (DroneSimulator::camera_tilt_deg).
+  NavigationReading read(const DroneState& truth, const Eigen::Vector2d& camera_tilt_deg);
 
  private:
   NavigationOptions options_;

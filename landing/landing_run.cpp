@@ -106,7 +106,7 @@ LandingSummary fly_landing(const render::SceneDescription& scene, tracker::Detec
     MarkerMeasurement measurement;
   };
   std::deque<Pending> pending;
-  NavigationReading nav = sensors.read(start);
+  NavigationReading nav = sensors.read(start, drone.camera_tilt_deg(start));
   VelocityCommand command;
   const int steps_per_tick = std::max(1, int(std::lround(1.0 / (options.control_rate_hz * DroneSimulator::kStep))));
   long step_index = 0;
@@ -125,7 +125,7 @@ LandingSummary fly_landing(const render::SceneDescription& scene, tracker::Detec
       const double vz = drone.state().velocity_mps.z();
       drone.step();
       ++step_index;
-      nav = sensors.read(drone.state());
+      nav = sensors.read(drone.state(), drone.camera_tilt_deg(drone.state()));
       history.push(drone.state());
       summary.max_tilt_deg = std::max(summary.max_tilt_deg, drone.state().tilt_deg());
       if (drone.state().on_ground) {

@@ -54,6 +54,24 @@ for name in names:
                  f"{100*st['touchdown_error_max_m']:.1f} | {st['heading_error_median_deg']:.2f} / "
                  f"{st['heading_error_max_deg']:.2f} | {st['time_to_land_median_s']:.1f} | {st['lost_events']} | "
                  f"{st['max_tilt_deg']:.1f} | {t['wall_median_s']:.1f} / {t['wall_max_s']:.1f} |")
+# Every run of the 18 cells pooled (the covered run apart).
+runs_all = [r for name in names if name != "covered" for r in json.load(open(f"{out}/{name}/summary.json"))["runs"]]
+def quantile(v, q):
+    v = sorted(v)
+    if not v: return float("nan")
+    x = q * (len(v) - 1); i = int(x)
+    return v[i] + (v[i + 1] - v[i]) * (x - i) if i + 1 < len(v) else v[-1]
+landed = [r for r in runs_all if r["outcome"] == "landed"]
+errors = [r["touchdown_error_m"] for r in landed]
+headings = [abs(r["heading_error_deg"]) for r in landed if r["heading_error_deg"] is not None]
+on_sheet = sum(1 for r in landed if max(abs(r["touchdown_on_sheet_m"][0]), abs(r["touchdown_on_sheet_m"][1])) <= 0.5)
+walls = [w["wall_s"] for name in names if name != "covered" for w in json.load(open(f"{out}/{name}/timing.json"))["runs"]]
+lines += ["", "Pooled over the 18 cells:", "",
+          "| runs | landed | on the sheet | touchdown error median / p95 / max (cm) | heading error median / max (deg) | wall clock median / max (s) |",
+          "|---|---|---|---|---|---|",
+          f"| {len(runs_all)} | {len(landed)} | {on_sheet} | {100*quantile(errors, 0.5):.1f} / {100*quantile(errors, 0.95):.1f} / "
+          f"{100*quantile(errors, 1.0):.1f} | {quantile(headings, 0.5):.2f} / {quantile(headings, 1.0):.2f} | "
+          f"{quantile(walls, 0.5):.1f} / {quantile(walls, 1.0):.1f} |"]
 open(f"{out}/README.md", "w").write("\n".join(lines) + "\n")
 PY
 echo "wrote $out"

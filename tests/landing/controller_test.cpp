@@ -130,6 +130,22 @@ TEST(LandingController, GivesUpWhenTheMarkerIsNeverFound) {
   EXPECT_EQ(c.stage(), Stage::kGaveUp);
 }
 
+TEST(LandingController, TurnsThePixelsRayByTheGimbalsReportedTilt) {
+  // The camera tilted 2 deg toward the image's top at 10 m: the marker under
+  // the image centre is 10 tan(2 deg) = 0.349 m ahead (world +y at yaw 0).
+  LandingController c(ControllerOptions{}, kCamera);
+  NavigationReading nav = at_height(10.0);
+  nav.camera_pitch_deg = 2.0;
+  c.tick(0.0, nav);
+  MarkerMeasurement m;
+  m.detected = true;
+  m.center_px = {kCamera.cx, kCamera.cy};
+  c.measure(m);
+  ASSERT_TRUE(c.estimated_offset_m());
+  EXPECT_NEAR(c.estimated_offset_m()->x(), 0.0, 1e-9);
+  EXPECT_NEAR(c.estimated_offset_m()->y(), 10.0 * std::tan(2.0 * M_PI / 180), 1e-9);
+}
+
 TEST(LandingController, AnOutlierIsIgnoredAndThreeInARowRestartTheEstimate) {
   const ControllerOptions options;
   LandingController c(options, kCamera);

@@ -108,7 +108,8 @@ TEST(NavigationSensors, ErrorsAreSeededAndOfTheirStatedSize) {
   std::vector<double> errors;
   bool differs = false;
   for (int i = 0; i < 4000; ++i) {
-    const NavigationReading ra = a.read(low), rb = b.read(low), rc = c.read(low);
+    const Eigen::Vector2d tilt(0.3, -0.2);
+    const NavigationReading ra = a.read(low, tilt), rb = b.read(low, tilt), rc = c.read(low, tilt);
     EXPECT_EQ(ra.height_m, rb.height_m);
     EXPECT_EQ(ra.velocity_mps, rb.velocity_mps);
     differs = differs || ra.height_m != rc.height_m;
