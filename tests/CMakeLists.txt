@@ -39,7 +39,7 @@ ldy_test(test_render
   render/image_measure.cpp)
 ldy_test(test_scenes scenes/scene_loader_test.cpp)
 ldy_test(test_tools tools/cli_test.cpp tools/render_command_test.cpp tools/dataset_command_test.cpp
-         tools/stress_command_test.cpp tools/track_command_test.cpp)
+         tools/stress_command_test.cpp tools/track_command_test.cpp tools/land_command_test.cpp)
 target_compile_definitions(test_tools PRIVATE LDY_BINARY="$<TARGET_FILE:ldy>")
 target_link_libraries(test_tools PRIVATE ${OpenCV_LIBS})
 target_include_directories(test_tools SYSTEM PRIVATE ${OpenCV_INCLUDE_DIRS})
