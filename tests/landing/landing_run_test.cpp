@@ -29,7 +29,7 @@ TEST(Landing, AShortCalmLandingTouchesDownWithin10CmAndTurnedToTheWedge) {
                                          if (stages.empty() || stages.back() != f.stage) stages.push_back(f.stage);
                                        });
   ASSERT_EQ(s.outcome, Outcome::kLanded);
-  // ldy land on this scene (run 0, a seed derived from 31): 2.3 cm, heading 0.02 deg, 9.8 s.
+  // ldy land on this scene (run 0, a seed derived from 31) at d692128: 3.9 cm, heading 0.00 deg.
   EXPECT_LT(s.touchdown_error_m, 0.10);
   ASSERT_TRUE(s.heading_error_deg);
   EXPECT_LT(std::abs(*s.heading_error_deg), 3.0);  // it started 40 deg off
