@@ -159,11 +159,15 @@ class Section {
     return Section(n, key_path(key), file_, sub, seed_, sequence_);
   }
 
-  // Throws for the first key that no one asked for.
+  // Throws for the first key that no one asked for, or that appears twice
+  // (yaml-cpp keeps both and a lookup takes the first: the second was
+  // silently ignored).
   void reject_unused() const {
     if (!node_ || !node_.IsMap()) return;
+    std::set<std::string> seen;
     for (const auto& kv : node_) {
       const std::string key = kv.first.as<std::string>();
+      if (!seen.insert(key).second) fail(kv.first, key_path(key), "appears twice in this mapping");
       if (!used_.count(key)) fail(kv.first, key_path(key), "unknown key");
     }
   }

@@ -134,7 +134,10 @@ INSTANTIATE_TEST_SUITE_P(
         BadInput{"camera:\n  distortion: {k1: 2}\n", "test.yaml:2:", "camera.distortion.k1"},
         BadInput{"atmosphere:\n  fog_visibility_m: 5\n", "test.yaml:2:", "atmosphere.fog_visibility_m"},
         BadInput{"sensor:\n  iso: 50\n", "test.yaml:2:", "sensor.iso"},
-        BadInput{"sensor:\n  gain: 2\n", "test.yaml:2:", "sensor.gain"}));
+        BadInput{"sensor:\n  gain: 2\n", "test.yaml:2:", "sensor.gain"},
+        // A repeated key (the first used to win, the second was ignored).
+        BadInput{"camera:\n  width: 640\n  width: 1280\n", "test.yaml:3:", "camera.width: appears twice"},
+        BadInput{"seed: 1\nseed: 2\n", "test.yaml:2:", "seed: appears twice"}));
 
 TEST(SceneLoader, DistractorsExpandIntoBoxesAndDecalsThatReload) {
   const std::string yaml = "distractors: {discs: 3, rings: 2, decoys: 1, poles: {choice: [1, 2]}, paint_lines: 2, covers: 1}\n";
