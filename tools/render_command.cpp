@@ -4,6 +4,8 @@
 #include <cstdio>
 #include <filesystem>
 #include <memory>
+#include <regex>
+#include <set>
 #include <vector>
 
 #include <opencv2/core.hpp>
@@ -108,10 +110,12 @@ int run_render(const RenderOptions& options) {
       if (!video->isOpened()) throw std::runtime_error(options.video_path + ": cannot open an MP4 writer");
     }
     const auto start = std::chrono::steady_clock::now();
+    std::set<std::string> written;  // this run's frame files
     for (size_t i = 0; i < frames.size(); ++i) {
       const int frame = frames[i];
       char name[64];
       std::snprintf(name, sizeof name, "frame_%05d%s", frame, render::image_extension(scene.output.format));
+      written.insert(name);
       std::vector<uint8_t>& pixels = writer.buffer();
       arena.execute([&] {
         renderer.render(frame, image);
@@ -139,6 +143,14 @@ int run_render(const RenderOptions& options) {
     }
     writer.wait();
     annotations::write_records((out / "groundtruth.jsonl").string(), records);
+    // --overwrite: frames of an earlier, longer run (or in the other format)
+    // would sit beside this one's with no ground-truth line; ldy's own frame
+    // names only are removed, nothing else in the folder.
+    static const std::regex kFrameName(R"(frame_[0-9]{5,}\.(png|jpg))");
+    for (const auto& entry : fs::directory_iterator(out)) {
+      const std::string file = entry.path().filename().string();
+      if (entry.is_regular_file() && std::regex_match(file, kFrameName) && !written.count(file)) fs::remove(entry.path());
+    }
     if (video) {
       video->release();
       fs::rename(video_tmp, options.video_path);

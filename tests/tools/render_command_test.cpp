@@ -1,5 +1,6 @@
 #include "tools/render_command.h"
 
+#include <algorithm>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
@@ -153,6 +154,26 @@ TEST(RenderCommand, AFileSizeLimitIsAnErrorNamingTheFrameAndLeavesNoTruncatedFra
         }
       }
   }
+}
+
+TEST(RenderCommand, OverwriteRemovesTheStaleFramesOfALongerRunAndNothingElse) {
+  RenderOptions o;
+  o.scene_path = write_scene("stale", kSmallScene);
+  o.out_dir = fresh("stale_out").string();
+  o.frames = 4;
+  o.quiet = true;
+  ASSERT_EQ(run_render(o), 0);
+  std::ofstream(fs::path(o.out_dir) / "notes.txt") << "mine";
+  o.frames = 2;
+  o.overwrite = true;
+  ASSERT_EQ(run_render(o), 0);
+  std::vector<std::string> names;
+  for (const auto& entry : fs::directory_iterator(o.out_dir)) names.push_back(entry.path().filename().string());
+  std::sort(names.begin(), names.end());
+  const std::string ext = fs::path(names.front()).extension().string();
+  EXPECT_EQ(names, (std::vector<std::string>{"frame_00000" + ext, "frame_00001" + ext, "groundtruth.jsonl", "notes.txt",
+                                             "scene_resolved.yaml"}));
+  EXPECT_EQ(annotations::read_records((fs::path(o.out_dir) / "groundtruth.jsonl").string()).size(), 2u);
 }
 
 TEST(RenderCommand, BuiltInDefaultSceneIsTheShippedFile) {
