@@ -1,6 +1,7 @@
 add_library(ldy_annotations
   frame_record.cpp
   atomic_file.cpp
+  image_file.cpp
   voc.cpp
   exporters.cpp
   seed_json.cpp

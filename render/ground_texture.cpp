@@ -9,6 +9,8 @@
 #include <OpenImageIO/imageio.h>
 #include <OpenImageIO/texture.h>
 
+#include "annotations/image_file.h"
+
 namespace ldy::render {
 
 namespace {
@@ -285,6 +287,10 @@ class ImageGround final : public GroundTexture {
  public:
   ImageGround(const std::string& path, double metres_per_pixel)
       : filename_(path), metres_per_pixel_(metres_per_pixel) {
+    // A cut-off PNG rendered black ground with exit 0 (libpng's error was
+    // printed and ignored): check that the file is whole first.
+    if (const auto why = annotations::image_truncation(path))
+      throw std::runtime_error(path + ": ground image " + *why);
     auto input = OIIO::ImageInput::open(path);
     if (!input) throw std::runtime_error(path + ": cannot read ground image: " + OIIO::geterror());
     const OIIO::ImageSpec& spec = input->spec();

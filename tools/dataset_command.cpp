@@ -19,6 +19,7 @@
 #include <tbb/task_arena.h>
 
 #include "annotations/atomic_file.h"
+#include "annotations/image_file.h"
 #include "annotations/exporters.h"
 #include "annotations/frame_record.h"
 #include "annotations/seed_json.h"
@@ -564,6 +565,8 @@ int run_validate(const std::string& dir_text) {
       auto input = OIIO::ImageInput::open(images[id].string());
       if (!input) {
         defect(images[id].string() + ": unreadable image");
+      } else if (const auto why = annotations::image_truncation(images[id].string())) {
+        defect(images[id].string() + ": " + *why);
       } else if (input->spec().width != a.width || input->spec().height != a.height) {
         defect(path.string() + ": size " + std::to_string(a.width) + "x" + std::to_string(a.height) +
                " but the image is " + std::to_string(input->spec().width) + "x" + std::to_string(input->spec().height));

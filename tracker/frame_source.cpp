@@ -7,6 +7,8 @@
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/videoio.hpp>
 
+#include "annotations/image_file.h"
+
 namespace ldy::tracker {
 
 namespace fs = std::filesystem;
@@ -76,6 +78,7 @@ bool is_image_file(const fs::path& p) {
 }
 
 cv::Mat read_frame(const std::string& path) {
+  if (const auto why = annotations::image_truncation(path)) throw std::runtime_error(path + ": " + *why);
   cv::Mat image = cv::imread(path, cv::IMREAD_COLOR);
   if (image.empty()) throw std::runtime_error(path + ": cannot read the image (missing or corrupt)");
   return image;
@@ -169,3 +172,4 @@ std::unique_ptr<FrameSource> open_frame_source(const std::string& path, double f
 }
 
 }  // namespace ldy::tracker
+

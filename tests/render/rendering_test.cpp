@@ -1,5 +1,7 @@
 #include "render/renderer.h"
 
+#include <unistd.h>
+
 #include <cmath>
 #include <filesystem>
 
@@ -114,6 +116,31 @@ TEST(Rendering, GroundImageIsLaidAtItsRealWorldScale) {
   }
   EXPECT_LT(hi - lo, 0.12);
   std::filesystem::remove_all(dir);
+}
+
+TEST(Rendering, ATruncatedGroundImageIsAClearError) {
+  // A cut-off PNG used to render black ground with exit 0.
+  const std::string path = (std::filesystem::temp_directory_path() /
+                            ("ldy_truncated_ground_" + std::to_string(::getpid()) + ".png")).string();
+  std::vector<uint8_t> texels(64 * 64 * 3, 128);
+  for (size_t i = 0; i < texels.size(); ++i) texels[i] = uint8_t(i * 7919 % 251);  // does not compress away
+  auto out = OIIO::ImageOutput::create(path);
+  ASSERT_TRUE(out);
+  ASSERT_TRUE(out->open(path, OIIO::ImageSpec(64, 64, 3, OIIO::TypeDesc::UINT8)));
+  ASSERT_TRUE(out->write_image(OIIO::TypeDesc::UINT8, texels.data()));
+  out->close();
+  std::filesystem::resize_file(path, std::filesystem::file_size(path) / 2);
+  SceneDescription scene = small(still_scene(4.0));
+  scene.ground.texture.family = GroundFamily::kImage;
+  scene.ground.texture.image_path = path;
+  std::string error;
+  try {
+    RayScene ray_scene(scene);
+  } catch (const std::runtime_error& e) {
+    error = e.what();
+  }
+  std::filesystem::remove(path);
+  EXPECT_NE(error.find(path + ": ground image is truncated: no PNG IEND chunk"), std::string::npos) << error;
 }
 
 TEST(Rendering, UnreadableGroundImageIsAClearError) {

@@ -13,6 +13,7 @@
 #include "annotations/frame_record.h"
 #include "annotations/voc.h"
 #include "tests/test_files.h"
+#include "tracker/frame_source.h"
 
 namespace ldy::tools {
 namespace {
@@ -225,6 +226,28 @@ TEST_F(Validate, CentreOutsideTheBox) {
     }
   annotations::write_records((d / "groundtruth.jsonl").string(), records);
   EXPECT_EQ(run_validate(d.string()), 1);
+}
+
+TEST_F(Validate, ATruncatedJpegIsADefectAndTrackingItIsAnError) {
+  // `head -c 2000` of a frame: libjpeg decodes it with grey rows and a
+  // warning, so validate passed it and ldy track went on silently.
+  const fs::path d = copy("truncated_jpeg");
+  const fs::path image = d / "JPEGImages" / (first_id(d) + ".jpg");
+  fs::resize_file(image, 2000);
+  ::testing::internal::CaptureStdout();
+  EXPECT_EQ(run_validate(d.string()), 1);
+  const std::string said = ::testing::internal::GetCapturedStdout();
+  EXPECT_NE(said.find(image.string() + ": is truncated: no JPEG end-of-image marker"), std::string::npos) << said;
+  auto source = tracker::open_frame_source(d.string());
+  tracker::Frame f;
+  std::string error;
+  try {
+    while (source->next(f)) {
+    }
+  } catch (const std::exception& e) {
+    error = e.what();
+  }
+  EXPECT_NE(error.find(image.string() + ": is truncated"), std::string::npos) << error;
 }
 
 TEST_F(Validate, SplitListNamesAMissingImage) {
