@@ -63,9 +63,6 @@ class DroneSimulator {
   // One step of kStep. On the ground the drone stays where it touched down.
   void step();
   const DroneState& state() const { return state_; }
-  const DroneLimits& limits() const { return limits_; }
-  // The wind the drone is in now (mean and gust), world x, y.
-  Eigen::Vector2d wind_mps() const { return wind_; }
 
   // The camera's pose for a drone state: the gimbal looks down, keeps the
   // yaw, and lets through a share of the airframe's tilt (1 - stabilisation).
@@ -81,7 +78,7 @@ class DroneSimulator {
   double gimbal_pitch_deg_, gimbal_roll_deg_;
   DroneState state_;
   VelocityCommand command_;
-  Eigen::Vector2d wind_ = Eigen::Vector2d::Zero();
+  Eigen::Vector2d wind_ = Eigen::Vector2d::Zero();  // now: mean and gust, world x, y
   Eigen::Vector2d wind_estimate_ = Eigen::Vector2d::Zero();
 };
 

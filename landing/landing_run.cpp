@@ -144,9 +144,9 @@ LandingSummary fly_landing(const render::SceneDescription& scene, tracker::Detec
     return f / fps + 0.5 * (renderer.exposure(f).shutter_s + scene.exposure.rolling_shutter_s);
   };
   int f = 0;
+  double available = available_at(0);
   for (;; ++f) {
     const double t = f / fps;
-    const double available = available_at(f);
     advance_to(available);
     if (landed) {
       summary.outcome = Outcome::kLanded;
@@ -172,7 +172,8 @@ LandingSummary fly_landing(const render::SceneDescription& scene, tracker::Detec
     lf.covered = cover_start_s && t < *cover_start_s + options.cover->duration_s;
     const render::FrameRenderer& frame_renderer = lf.covered ? *covered_renderer : renderer;
     const render::RayScene& frame_world = lf.covered ? *covered_world : world;
-    lf.taken = clock.takes(available, available_at(f + 1));
+    const double next_available = available_at(f + 1);
+    lf.taken = clock.takes(available, next_available);
     const bool render = lf.taken || options.render_skipped;
     if (render) {
       frame_renderer.render(f, image);
@@ -198,6 +199,7 @@ LandingSummary fly_landing(const render::SceneDescription& scene, tracker::Detec
     }
     summary.frames++;
     if (on_frame) on_frame(lf, render ? &bgr : nullptr);
+    available = next_available;
   }
   const DroneState& end = drone.state();
   summary.time_s = end.time_s;

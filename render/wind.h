@@ -23,7 +23,6 @@ class DrydenGusts {
   // Samples i = 0 .. count-1 after `warmup_samples` draws to reach the
   // stationary state; `altitude_m` sets the turbulence scale length.
   DrydenGusts(const WindSpec& spec, uint64_t seed, double altitude_m);
-  bool active() const { return gust_rms_ > 0.0 || mean_ > 0.0; }
   double gust_rms_mps() const { return gust_rms_; }
   // The mean wind vector (world x, y).
   Eigen::Vector2d mean_mps() const;

@@ -63,19 +63,24 @@ TEST(RealtimeClock, TakesTheNewestFrameWheneverTheTrackerIsFree) {
   EXPECT_TRUE(clock.takes(0.0, dt));
 }
 
-// A short descent tracked offline and in real time on a computer 200 times
-// slower: real time skips frames, records them as skipped and counts them missed.
-TEST(TrackCommand, RealtimeSkipsFramesWhenTheTrackerIsSlowerThanTheClock) {
-  namespace fs = std::filesystem;
-  const fs::path dir = testing::fresh_dir("track_realtime");
+// 12 frames of tests/tracker/sequences/close.yaml rendered into dir/frames; the folder.
+std::string render_close_frames(const std::filesystem::path& dir) {
   RenderOptions render;
   render.scene_path = std::string(LDY_SOURCE_DIR) + "/tests/tracker/sequences/close.yaml";
   render.out_dir = (dir / "frames").string();
   render.frames = 12;
   render.quiet = true;
-  ASSERT_EQ(run_render(render), 0);
+  EXPECT_EQ(run_render(render), 0);
+  return render.out_dir;
+}
+
+// A short descent tracked offline and in real time on a computer 200 times
+// slower: real time skips frames, records them as skipped and counts them missed.
+TEST(TrackCommand, RealtimeSkipsFramesWhenTheTrackerIsSlowerThanTheClock) {
+  namespace fs = std::filesystem;
+  const fs::path dir = testing::fresh_dir("track_realtime");
   TrackOptions track;
-  track.input = render.out_dir;
+  track.input = render_close_frames(dir);
   track.quiet = true;
   tracker::TrackSummary offline, realtime;
   track.out = (dir / "offline.jsonl").string();
@@ -116,14 +121,8 @@ TEST(TrackCommand, RealtimeSkipsFramesWhenTheTrackerIsSlowerThanTheClock) {
 TEST(TrackCommand, ModelledLatencySkipsTheSameFramesEveryRun) {
   namespace fs = std::filesystem;
   const fs::path dir = testing::fresh_dir("track_modelled");
-  RenderOptions render;
-  render.scene_path = std::string(LDY_SOURCE_DIR) + "/tests/tracker/sequences/close.yaml";
-  render.out_dir = (dir / "frames").string();
-  render.frames = 12;
-  render.quiet = true;
-  ASSERT_EQ(run_render(render), 0);
   TrackOptions track;
-  track.input = render.out_dir;
+  track.input = render_close_frames(dir);
   track.quiet = true;
   track.realtime = true;
   track.latency = "model";
