@@ -60,14 +60,20 @@ MarkerTracker::MarkerTracker(Detector& detector, TrackerOptions options)
     : detector_(detector), options_(options), kalman_(options.kalman), heading_(options.heading) {}
 
 void MarkerTracker::reset() {
-  kalman_.reset();
-  heading_.reset();
+  drop_track();
   last_time_s_.reset();
-  predicted_frames_ = 0;
   proposal_misses_ = 0;
-  no_wedge_frames_ = 0;
   last_marker_px_ = 0.0;
   rejected_.clear();
+}
+
+void MarkerTracker::drop_track() {
+  kalman_.reset();
+  heading_.reset();
+  predicted_frames_ = 0;
+  no_wedge_frames_ = 0;
+  wedge_detections_ = 0;
+  recent_confidences_.clear();
 }
 
 TrackResult MarkerTracker::process(const cv::Mat& bgr, double time_s) {
@@ -131,7 +137,16 @@ TrackResult MarkerTracker::process(const cv::Mat& bgr, double time_s) {
         const bool near = (centre - kalman_.centre()).norm() <= options_.gate_min_px ||
                           kalman_.centre_distance2(centre, options_.kalman.measurement_px + 0.05 * kalman_.size()) <=
                               options_.gate_chi2;
+        const double size = 0.5 * ((d.bbox_px[2] - d.bbox_px[0]) + (d.bbox_px[3] - d.bbox_px[1]));
         if (!near) continue;
+        // Much larger than predicted: the marker only where the pattern fit
+        // finds it, wedge and all, in that box (a near sheet whose network
+        // box jumped).
+        if (size > options_.size_gate_ratio * kalman_.size()) {
+          if (!fit_enabled) continue;
+          const MarkerFit fit = fit_in(gray_mean(bgr, marker_fit_region(d.bbox_px, bgr.size()), gray_), d.bbox_px);
+          if (!fit.found || !fit.direction_deg) continue;
+        }
       } else if (d.confidence < options_.acquire_confidence) {
         break;
       }
@@ -264,8 +279,7 @@ TrackResult MarkerTracker::process(const cv::Mat& bgr, double time_s) {
   const ImageDetection* chosen = chosen_detection ? &*chosen_detection : nullptr;
 
   if (chosen && searching && !options_.full_frame_every_frame) {
-    kalman_.reset();  // a fresh start where it was found
-    heading_.reset();
+    drop_track();  // a fresh start where it was found
   }
   if (chosen) {
     const auto& b = chosen->bbox_px;
@@ -340,19 +354,21 @@ TrackResult MarkerTracker::process(const cv::Mat& bgr, double time_s) {
         result.direction_gated = true;
       }
     }
-    // A decoy holding the track: its rings fitted, large enough to show the
-    // wedge, wholly in the frame, and no wedge for several detections in a
-    // row. (A marker going behind a cover fails the fit instead: the track
-    // must coast through that.)
-    const bool wedge_visible = fitted && std::min(b[2] - b[0], b[3] - b[1]) >= options_.wedge_required_px &&
-                               b[0] >= 2 && b[1] >= 2 && b[2] <= bgr.cols - 3 && b[3] <= bgr.rows - 3;
+    // A look-alike holding the track: large enough to show the wedge, wholly
+    // in the frame, and no wedge for several detections in a row, where its
+    // rings fitted (a decoy) or, on a track that has not shown the wedge
+    // (a white ring, a disc), where they did not. A marker that has shown
+    // its wedge and then fails the fit is going behind a cover (its box
+    // still found): the track coasts through that.
+    if (measured_direction) ++wedge_detections_;
+    const bool confirmed = wedge_detections_ >= options_.wedge_confirmed_detections;
+    const bool wedge_visible = fit_enabled && (fitted || !confirmed) &&
+                               std::min(b[2] - b[0], b[3] - b[1]) >= options_.wedge_required_px && b[0] >= 2 &&
+                               b[1] >= 2 && b[2] <= bgr.cols - 3 && b[3] <= bgr.rows - 3;
     no_wedge_frames_ = wedge_visible && !measured_direction ? no_wedge_frames_ + 1 : 0;
     if (options_.decoy_drop_frames > 0 && no_wedge_frames_ >= options_.decoy_drop_frames) {
       rejected_.push_back({box_centre, size, frame_index_});
-      kalman_.reset();
-      heading_.reset();
-      predicted_frames_ = 0;
-      no_wedge_frames_ = 0;
+      drop_track();
       last_marker_px_ = 0.0;
       TrackResult lost;
       lost.times = result.times;
@@ -372,6 +388,12 @@ TrackResult MarkerTracker::process(const cv::Mat& bgr, double time_s) {
     last_marker_px_ = measured_size;
     result.times.kalman_ms += ms_since(t);
     predicted_frames_ = 0;
+    last_detection_s_ = time_s;
+    if (chosen->confidence > 0.0) {  // (0: the fit at the prediction stood in)
+      recent_confidences_.push_back(chosen->confidence);
+      if (static_cast<int>(recent_confidences_.size()) > options_.weak_track_detections)
+        recent_confidences_.pop_front();
+    }
     result.state = TrackState::kDetected;
     // The refined centre is the measurement the filter trusts most; report
     // the filtered centre, which also smooths the box centre of small boxes.
@@ -381,7 +403,11 @@ TrackResult MarkerTracker::process(const cv::Mat& bgr, double time_s) {
     const double half_h = fitted_extent ? *fitted_extent / 2 : (b[3] - b[1]) / 2;
     result.bbox_px = std::array<double, 4>{filtered.x() - half_w, filtered.y() - half_h, filtered.x() + half_w,
                                            filtered.y() + half_h};
-  } else if (kalman_.initialised() && predicted_frames_ < options_.max_predicted_frames) {
+  } else if (kalman_.initialised() && time_s - last_detection_s_ <= options_.max_predicted_s + 1e-9 &&
+             kalman_.centre().x() >= 0 && kalman_.centre().y() >= 0 && kalman_.centre().x() < bgr.cols &&
+             kalman_.centre().y() < bgr.rows) {
+    // (A prediction that left the frame ends the track: nothing there can
+    // be seen, and no box is output for it.)
     ++predicted_frames_;
     result.state = TrackState::kPredicted;
     const Eigen::Vector2d c = kalman_.centre();
@@ -389,10 +415,25 @@ TrackResult MarkerTracker::process(const cv::Mat& bgr, double time_s) {
     result.center_px = std::array<double, 2>{c.x(), c.y()};
     result.bbox_px = std::array<double, 4>{c.x() - half, c.y() - half, c.x() + half, c.y() + half};
   } else {
-    kalman_.reset();
-    heading_.reset();
-    predicted_frames_ = 0;
+    drop_track();
     result.state = TrackState::kLost;
+  }
+  // A track whose recent detections are weak, and that has not shown the
+  // wedge, is held but not shown. (A marker that has shown it is boxed
+  // weakly as a cover slides over it: it stays shown, and coasts.)
+  if (result.state != TrackState::kLost && !recent_confidences_.empty() &&
+      wedge_detections_ < options_.wedge_confirmed_detections) {
+    double mean = 0.0;
+    for (double c : recent_confidences_) mean += c;
+    mean /= static_cast<double>(recent_confidences_.size());
+    if (mean < options_.weak_track_confidence) {
+      result.state = TrackState::kLost;
+      result.center_px.reset();
+      result.bbox_px.reset();
+      result.confidence = 0.0;
+      result.refined = false;
+      result.direction_measured = false;
+    }
   }
   if (result.state != TrackState::kLost && heading_.initialised() &&
       frame_index_ - last_heading_frame_ <= options_.heading_hold_frames) {

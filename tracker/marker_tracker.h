@@ -11,6 +11,7 @@
 #pragma once
 
 #include <array>
+#include <deque>
 #include <optional>
 #include <string>
 #include <vector>
@@ -42,10 +43,13 @@ struct TrackerOptions {
   double wedge_check_px = 40.0;
   // With the fit, a candidate this large (each side) must show the wedge to
   // start a track at all, and a held track this large, wholly in the frame,
-  // whose rings fit but show no wedge for decoy_drop_frames detections in a
-  // row is dropped (a decoy).
+  // that shows no wedge for decoy_drop_frames detections in a row is dropped:
+  // a decoy (its rings fit, no wedge) or, on a track whose wedge was found on
+  // fewer than wedge_confirmed_detections detections, a white ring or disc
+  // (nothing fits).
   double wedge_required_px = 20.0;
   int decoy_drop_frames = 6;
+  int wedge_confirmed_detections = 3;
   // When the network misses a held marker at least this large, the pattern
   // fit at the prediction is tried; with the wedge found, it is the frame's
   // measurement.
@@ -69,9 +73,29 @@ struct TrackerOptions {
   double proposals_max_marker_px = 40.0;
   int rejected_memory_frames = 15;  // a rejected proposal is not verified again for this long
   double track_confidence = 0.05;   // to keep it from a crop
+  // A track whose wedge was found on fewer than wedge_confirmed_detections
+  // detections and whose last weak_track_detections detections average under
+  // weak_track_confidence is held (cropped, predicted) but output as lost:
+  // the white rings, discs and decoys of 7-20 px that pass the acquisition
+  // threshold score 0.35 at the median, the marker 0.55 (its 5th percentile
+  // 0.37; 0.4-0.8 at 100-110 m over concrete), and a white ring of 20-40 px
+  // held by the crops 0.05-0.2.
+  int weak_track_detections = 4;
+  double weak_track_confidence = 0.3;
   double gate_chi2 = 13.8;          // 99.9 % of a 2-D Gaussian
   double gate_min_px = 6.0;         // never gate tighter than this
-  int max_predicted_frames = 30;    // then the track is lost (1 s at 30 fps)
+  // Nor may a held track's detection be larger than the prediction by more
+  // than this factor: a weak box around a whole crop (a 300 px box in the
+  // crop of a 10 px look-alike) is not the marker, and a descent at 4 m/s
+  // grows the marker by 15 % a frame at 1 m. Such a box is taken only where
+  // the pattern fit finds the marker in it, wedge and all (a near sheet's
+  // network box can jump). Smaller is allowed: the network may box only the
+  // inner rings of a near sheet, and the fit then finds the sheet.
+  double size_gate_ratio = 2.0;
+  // Predicted this long after its last detection (seconds of the frames'
+  // time stamps, so a sparse or a real-time sequence coasts as long as a
+  // 30 fps one), or once the prediction has left the frame, the track is lost.
+  double max_predicted_s = 1.0;
   int search_after_frames = 5;      // predicted this long: search the full frame again (and restart there)
   double large_box_px = 150.0;      // boxes at least this wide and high go through the Profile Checker
   // Smaller boxes (from fit.min_box_px) get the pattern fit (tracker/marker_fit.h)
@@ -131,6 +155,8 @@ class MarkerTracker {
   TrackResult process(const cv::Mat& bgr, double time_s);
 
  private:
+  void drop_track();  // the track ends; the search starts again
+
   Detector& detector_;
   TrackerOptions options_;
   MarkerKalman kalman_;
@@ -138,9 +164,12 @@ class MarkerTracker {
   int last_heading_frame_ = -1000000;
   std::optional<double> last_time_s_;
   int predicted_frames_ = 0;
+  double last_detection_s_ = 0.0;  // time of the track's last detection
   int frame_index_ = 0;
   int proposal_misses_ = 0;  // acquisition frames in a row whose proposals verified nothing
   int no_wedge_frames_ = 0;  // detections in a row, large enough to show it, without the wedge
+  int wedge_detections_ = 0;  // the track's detections with the wedge found
+  std::deque<double> recent_confidences_;  // of the track's last detections
   double last_marker_px_ = 0.0;  // the size of the last detection in this sequence
   struct Rejected {
     Eigen::Vector2d centre;

@@ -146,6 +146,17 @@ TEST(TrackedSequence, TheDecoyNeverCapturesTheTrack) {
   EXPECT_GE(t.summary.recall(), 0.9);   // measured 1.000
 }
 
+TEST(TrackedSequence, AWhiteRingAndADiscWithoutAMarkerGiveNoBox) {
+  // 52 frames, 90 m to 30 m over concrete, one frame in five: the ring (1.2 m)
+  // and the disc pass the acquisition now and then, but their tracks are weak
+  // (confidence 0.05-0.25), and from 20 px they show no wedge.
+  const Tracked t = render_and_track("look-alikes");
+  ASSERT_EQ(t.summary.marker_frames, 0);
+  ASSERT_EQ(t.summary.frames, 52);
+  if (std::getenv("LDY_PRINT_FIGURES")) std::printf("[figures] look-alikes: %d false outputs\n", t.summary.false_outputs);
+  EXPECT_LE(t.summary.false_outputs, 2);  // measured 0 (43 before weak tracks were hidden)
+}
+
 TEST(TrackedSequence, APredictedTrackBridgesAShortFullOcclusionAndReacquires) {
   const Tracked t = render_and_track("occlusion");
   int hidden = 0, predicted_while_hidden = 0, visible_after = 0, found_after = 0;
