@@ -97,6 +97,7 @@ LandingSummary fly_landing(const render::SceneDescription& scene, tracker::Detec
   }
 
   tracker::MarkerTracker tracker(detector, options.tracker);
+  tracker.prepare(cv::Size(scene.camera.width, scene.camera.height));
   const CameraCalibration calibration{scene.camera.focal_px(), scene.camera.cx(), scene.camera.cy()};
   LandingController controller(options.controller, calibration);
   tracker::RealtimeClock clock;

@@ -54,6 +54,7 @@ target_link_libraries(test_training PRIVATE ldy_training nlohmann_json::nlohmann
 ldy_test(test_tracker tracker/profile_checker_test.cpp tracker/kalman_test.cpp tracker/inputs_test.cpp
          tracker/sequence_test.cpp tracker/fiducial_test.cpp tracker/shipped_model_test.cpp tracker/ring_proposals_test.cpp
          tracker/baseline_trackers_test.cpp tracker/marker_fit_test.cpp tracker/cost_model_test.cpp
+         tracker/acquisition_test.cpp
          render/image_measure.cpp)
 target_link_libraries(test_tracker PRIVATE ldy_tracker)
 ldy_test(test_evaluation evaluation/metrics_test.cpp)

@@ -157,6 +157,7 @@ int run_track(const TrackOptions& options, tracker::TrackSummary* summary_out) {
     tracker::Frame frame, next;
     double read_ms = 0.0, next_read_ms = 0.0;
     bool have = read(frame, read_ms);
+    if (have && marker_tracker) marker_tracker->prepare(frame.bgr.size());
     while (have) {
       const bool have_next = read(next, next_read_ms);
       const bool last_of_stream = !have_next || next.starts_sequence;

@@ -76,6 +76,13 @@ void MarkerTracker::drop_track() {
   recent_confidences_.clear();
 }
 
+void MarkerTracker::prepare(const cv::Size& frame_size) {
+  const cv::Mat blank(frame_size, CV_8UC3, cv::Scalar::all(0));
+  proposer_.find(gray_mean(blank, cv::Rect(0, 0, blank.cols, blank.rows), gray_));
+  for (int size : {options_.verify_input_size, options_.crop_size, options_.acquire_size})
+    detector_.detect(blank, cv::Rect(0, 0, std::min(size, blank.cols), std::min(size, blank.rows)), size);
+}
+
 TrackResult MarkerTracker::process(const cv::Mat& bgr, double time_s) {
   const auto start = Clock::now();
   // The pattern fit belongs to the ldy mode (Profile Checker v2) only.
@@ -234,7 +241,14 @@ TrackResult MarkerTracker::process(const cv::Mat& bgr, double time_s) {
         const bool seen = std::any_of(rejected_.begin(), rejected_.end(), [&](const Rejected& r) {
           return (r.centre - centre).norm() < std::max(3.0, 0.5 * std::max(r.width_px, p.width_px));
         });
-        if (seen) continue;
+        // A proposal within a box's size of a box already verified is that
+        // object again: a far marker's rings respond at points up to 10 px
+        // apart (the 6 px scale fits its parts).
+        const bool verified_already = std::any_of(verified.begin(), verified.end(), [&](const Verified& v) {
+          const auto& b = v.detection.bbox_px;
+          return (centre - centre_of(v.detection)).norm() < std::max(b[2] - b[0], b[3] - b[1]);
+        });
+        if (seen || verified_already) continue;
         const double side = std::max<double>(options_.min_crop_px, options_.crop_factor * p.width_px);
         const int input = side <= 1.34 * options_.verify_input_size ? options_.verify_input_size : options_.crop_size;
         if (auto v = verify(centre, std::max(p.width_px, side / options_.crop_factor), input))
@@ -243,9 +257,16 @@ TrackResult MarkerTracker::process(const cv::Mat& bgr, double time_s) {
           rejected_.push_back({centre, p.width_px, frame_index_});
         if (++tried >= options_.proposals_verified_per_frame) break;
       }
-      // Several passed (a decoy or a disc beside the marker): rank them again
-      // on the tracking crop's input, where the network tells them apart
-      // better than at native resolution.
+      // A candidate with the wedge outranks every one without it, so only
+      // the best tier can win: those with the wedge if any has it.
+      const auto has_wedge = [](const Verified& v) { return v.score - v.detection.confidence >= 1.0; };
+      if (std::any_of(verified.begin(), verified.end(), has_wedge))
+        verified.erase(std::remove_if(verified.begin(), verified.end(),
+                                      [&](const Verified& v) { return !has_wedge(v); }),
+                       verified.end());
+      // Several of it passed (a decoy or a disc beside the marker): rank them
+      // again on the tracking crop's input, where the network tells them
+      // apart better than at native resolution.
       if (verified.size() > 1)
         for (Verified& v : verified) {
           const double bonus = v.score - v.detection.confidence;

@@ -153,6 +153,12 @@ class MarkerTracker {
   void reset();
   // One frame (8-bit BGR) at time_s seconds.
   TrackResult process(const cv::Mat& bgr, double time_s);
+  // Before the first frame, as a drone's computer starts before its camera:
+  // touches the buffers for frames of this size and makes the network's
+  // first call at each input size, so that the first frame costs what any
+  // acquisition costs (the first touches cost about 50 ms on the 2-core
+  // Xeon). Changes no result.
+  void prepare(const cv::Size& frame_size);
 
  private:
   void drop_track();  // the track ends; the search starts again
