@@ -20,6 +20,10 @@ namespace {
 
 using render::RandomStream;
 
+// Explicit lists in a scene file (docs/scenes.md).
+constexpr size_t kMaxBoxes = 10000;
+constexpr size_t kMaxDecals = 10000;
+
 uint32_t fnv1a(const std::string& s) {
   uint32_t h = 2166136261u;
   for (unsigned char c : s) {
@@ -359,6 +363,11 @@ render::SceneDescription parse(const YAML::Node& root, const std::string& file, 
     YAML::Node out(YAML::NodeType::Sequence);
     if (list && !list.IsNull()) {
       if (!list.IsSequence()) top.fail(list, "boxes", "expected a list of boxes");
+      // Each box is Embree geometry and a shadow caster: 20,000 took 3.9 s
+      // and 490 MB to build, 198,000 over 60 s and 3.5 GB.
+      if (list.size() > kMaxBoxes)
+        top.fail(list, "boxes",
+                 std::to_string(list.size()) + " boxes; at most " + std::to_string(kMaxBoxes) + " are allowed");
       for (size_t i = 0; i < list.size(); ++i) {
         YAML::Node item_resolved(YAML::NodeType::Map);
         Section b(list[i], "boxes[" + std::to_string(i) + "]", file, item_resolved, seed, sequence);
@@ -381,6 +390,9 @@ render::SceneDescription parse(const YAML::Node& root, const std::string& file, 
     YAML::Node out(YAML::NodeType::Sequence);
     if (list && !list.IsNull()) {
       if (!list.IsSequence()) top.fail(list, "decals", "expected a list of decals");
+      if (list.size() > kMaxDecals)
+        top.fail(list, "decals",
+                 std::to_string(list.size()) + " decals; at most " + std::to_string(kMaxDecals) + " are allowed");
       for (size_t i = 0; i < list.size(); ++i) {
         YAML::Node item_resolved(YAML::NodeType::Map);
         Section c(list[i], "decals[" + std::to_string(i) + "]", file, item_resolved, seed, sequence);

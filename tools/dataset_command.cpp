@@ -36,6 +36,7 @@
 #include "scenes/scene_loader.h"
 #include "tools/frame_writer.h"
 #include "tools/limits.h"
+#include "tools/render_command.h"
 
 namespace ldy::tools {
 
@@ -45,6 +46,7 @@ using nlohmann::json;
 namespace {
 
 constexpr const char* kRunFile = ".ldy-run.json";  // present while a run is unfinished
+constexpr const char* kMergeFile = ".ldy-merge.json";  // present while a merge is unfinished
 
 // ---------------------------------------------------------------- planning
 
@@ -117,6 +119,26 @@ std::vector<SequencePlan> make_plan(const GenerateOptions& o, uint64_t base_seed
     plan.push_back(std::move(s));
   }
   return plan;
+}
+
+// What the plan renders, independent of how its scene files were named: a
+// 64-bit FNV-1a over each sequence's id, seed, frames and resolved scene. A
+// scene file edited between two runs into one folder changes it.
+std::string plan_fingerprint(const std::vector<SequencePlan>& plan) {
+  uint64_t h = 14695981039346656037ull;
+  auto add = [&](const std::string& text) {
+    for (unsigned char c : text) h = (h ^ c) * 1099511628211ull;
+    h = (h ^ 0xffu) * 1099511628211ull;  // a separator no text byte sequence can fake
+  };
+  for (const SequencePlan& s : plan) {
+    add(s.id);
+    add(std::to_string(s.seed));
+    for (int f : s.frames) add(std::to_string(f));
+    add(s.scene.resolved_yaml);
+  }
+  char buf[17];
+  std::snprintf(buf, sizeof buf, "%016llx", static_cast<unsigned long long>(h));
+  return buf;
 }
 
 // ---------------------------------------------------------------- progress
@@ -210,6 +232,8 @@ void maybe_kill(int frames_written) {
 struct RunIdentity {
   std::string source;  // the scene or recipe file as given
   uint64_t base_seed = 1;
+  std::string plan;    // plan_fingerprint: the same in every shard of a run
+  int sequences = 0;   // in the whole plan, so that a merge knows them all
   // VOC's <folder> names the dataset (VOC2007, VOC2012); ours is named after
   // its scene or recipe file, the same in every shard.
   std::string dataset_name() const { return fs::path(source).stem().string(); }
@@ -259,6 +283,8 @@ void render_sequence(const SequencePlan& s, const RunIdentity& run, const fs::pa
                  {"resolved_scene", s.scene.resolved_yaml},
                  {"source", run.source},
                  {"base_seed", annotations::seed_to_json(run.base_seed)},
+                 {"plan", run.plan},
+                 {"plan_sequences", run.sequences},
                  {"version", LDY_VERSION}};
   annotations::write_text_atomically((out / "sequences" / (s.id + ".json")).string(), params.dump(2) + "\n");
   annotations::write_records((out / "sequences" / (s.id + ".jsonl")).string(), records);
@@ -428,9 +454,16 @@ int run_generate(const GenerateOptions& o) {
     return 2;
   }
   const fs::path out(o.out_dir);
-  const json run = {{"source", o.scene_path}, {"base_seed", annotations::seed_to_json(base_seed)}, {"sequences", plan.size()},
-                    {"frames", o.frames ? json(*o.frames) : json(nullptr)},
-                    {"shard", std::to_string(o.shard_index) + "/" + std::to_string(o.shard_count)}};
+  GenerateOptions given = o;
+  auto run_of = [&] {
+    return json{{"source", given.scene_path},
+                {"plan", plan_fingerprint(plan)},
+                {"base_seed", annotations::seed_to_json(base_seed)},
+                {"sequences", plan.size()},
+                {"frames", o.frames ? json(*o.frames) : json(nullptr)},
+                {"shard", std::to_string(o.shard_index) + "/" + std::to_string(o.shard_count)}};
+  };
+  json run = run_of();
   if (has_entries(out)) {
     if (!o.resume) {
       std::fprintf(stderr, "ldy generate: %s is not empty (add --resume to continue an interrupted run)\n",
@@ -445,13 +478,59 @@ int run_generate(const GenerateOptions& o) {
       } catch (const json::exception&) {
       }
     }
+    // The same scene file under another name (an absolute path, another
+    // working folder) continues under the name the run started with, so
+    // that every sequence records the same one.
+    if (previous.is_object() && previous.contains("source") && previous["source"].is_string() &&
+        previous["source"] != given.scene_path) {
+      std::error_code ec;
+      if (fs::equivalent(previous["source"].get<std::string>(), given.scene_path, ec)) {
+        given.scene_path = previous["source"].get<std::string>();
+        try {
+          plan = make_plan(given, base_seed);
+        } catch (const std::exception& e) {
+          std::fprintf(stderr, "ldy generate: %s\n", e.what());
+          return 2;
+        }
+        run = run_of();
+      }
+    }
+    // Sequences already on disk must be what the scene describes now.
+    try {
+      const auto done = read_sequences(out);
+      for (const SequencePlan& s : plan) {
+        const auto it = done.find(s.id);
+        if (it == done.end()) continue;
+        const json& p = it->second.params;
+        if (!p.contains("resolved_scene") || p["resolved_scene"] != s.scene.resolved_yaml ||
+            !p.contains("frames") || p["frames"] != json(s.frames))
+          throw std::runtime_error((out / "sequences" / (s.id + ".json")).string() + ": sequence " + s.id +
+                                   " was rendered from another scene than " + given.scene_path +
+                                   " now gives (edited since?); generate into a new folder");
+      }
+    } catch (const std::exception& e) {
+      std::fprintf(stderr, "ldy generate: %s\n", e.what());
+      return 2;
+    }
     if (!in && fs::exists(out / "manifest.json")) {
       std::fprintf(stderr, "ldy generate: %s is already complete\n", out.c_str());
       return 0;
     }
     if (previous != run) {
-      std::fprintf(stderr, "ldy generate: %s was started with other options (%s); resume with the same ones\n",
-                   out.c_str(), previous.is_null() ? "unknown" : previous.dump().c_str());
+      const bool same_options = previous.is_object() && previous.contains("plan") && [&] {
+        json a = previous, b = run;
+        a.erase("plan"), b.erase("plan");
+        return a == b;
+      }();
+      if (same_options)
+        std::fprintf(stderr,
+                     "ldy generate: %s was started from other scene content (plan %s, now %s: %s was edited "
+                     "since?); generate into a new folder\n",
+                     out.c_str(), previous["plan"].dump().c_str(), run["plan"].dump().c_str(),
+                     given.scene_path.c_str());
+      else
+        std::fprintf(stderr, "ldy generate: %s was started with other options (%s); resume with the same ones\n",
+                     out.c_str(), previous.is_null() ? "unknown" : previous.dump().c_str());
       return 2;
     }
   }
@@ -477,12 +556,16 @@ int run_generate(const GenerateOptions& o) {
     }
     Progress progress(total_frames, o.quiet);
     int frames_written = 0;
-    const RunIdentity identity{o.scene_path, base_seed};
+    const RunIdentity identity{given.scene_path, base_seed, plan_fingerprint(plan), static_cast<int>(plan.size())};
     for (const SequencePlan* s : todo) render_sequence(*s, identity, out, arena, progress, frames_written);
     finalize(out);
     fs::remove(out / kRunFile);
   } catch (const std::exception& e) {
-    std::fprintf(stderr, "ldy generate: %s\n", e.what());
+    int width = 0, height = 0;
+    for (const SequencePlan& s : plan)
+      if (s.scene.description.camera.width * s.scene.description.camera.height > width * height)
+        width = s.scene.description.camera.width, height = s.scene.description.camera.height;
+    std::fprintf(stderr, "ldy generate: %s\n", rendering_error_text(e, width, height).c_str());
     return 1;
   }
   return 0;
@@ -492,23 +575,59 @@ int run_merge(const std::string& out_dir, const std::vector<std::string>& shard_
   const fs::path out(out_dir);
   try {
     if (shard_dirs.empty()) throw std::runtime_error("no shard folders given");
-    if (has_entries(out)) throw std::runtime_error(out.string() + " is not empty");
+    // A merge that failed (a full disk) is run again with the same shards
+    // into the same folder: what it copied is copied again.
+    const json merge = {{"shards", shard_dirs}};
+    if (has_entries(out)) {
+      std::ifstream in(out / kMergeFile);
+      json previous;
+      if (in) {
+        try {
+          previous = json::parse(in);
+        } catch (const json::exception&) {
+        }
+      }
+      if (!in) throw std::runtime_error(out.string() + " is not empty");
+      if (previous != merge)
+        throw std::runtime_error(out.string() + " holds an unfinished merge of other shards (" + previous.dump() +
+                                 "); merge those again, or into a new folder");
+    }
     std::optional<json> identity;
     std::map<std::string, fs::path> seen;
+    std::optional<int> plan_sequences;
     for (const auto& shard : shard_dirs) {
       const fs::path dir(shard);
       if (fs::exists(dir / kRunFile)) throw std::runtime_error(shard + ": the shard's run is not finished");
       if (!fs::exists(dir / "manifest.json")) throw std::runtime_error(shard + ": no manifest.json: not an ldy dataset");
       for (const auto& [id, s] : read_sequences(dir)) {
-        const json who = {{"source", s.params.at("source")}, {"base_seed", s.params.at("base_seed")}};
+        json who = {{"source", s.params.at("source")}, {"base_seed", s.params.at("base_seed")}};
+        if (s.params.contains("plan")) who["plan"] = s.params["plan"];
         if (!identity) identity = who;
         if (who != *identity)
           throw std::runtime_error(shard + ": sequence " + id + " comes from another run (" + who.dump() +
                                    " vs " + identity->dump() + ")");
         if (seen.count(id)) throw std::runtime_error(shard + ": sequence " + id + " is also in " + seen[id].string());
         seen[id] = dir;
+        if (s.params.contains("plan_sequences")) plan_sequences = s.params["plan_sequences"].get<int>();
       }
     }
+    // Every sequence of the run, from all its shards.
+    if (plan_sequences) {
+      std::vector<std::string> missing;
+      for (int i = 0; i < *plan_sequences; ++i)
+        if (!seen.count(sequence_id(i))) missing.push_back(sequence_id(i));
+      if (!missing.empty()) {
+        std::string list;
+        for (size_t i = 0; i < missing.size() && i < 5; ++i) list += (i ? ", " : "") + missing[i];
+        if (missing.size() > 5) list += ", ...";
+        throw std::runtime_error("the shards hold " + std::to_string(seen.size()) + " of the run's " +
+                                 std::to_string(*plan_sequences) + " sequences (missing " + list +
+                                 "): merge every shard of the run");
+      }
+    }
+    fs::create_directories(out);
+    annotations::write_text_atomically((out / kMergeFile).string(), merge.dump() + "\n");
+    remove_stale_temporaries(out);
     for (const char* sub : {"JPEGImages", "Annotations", "sequences"}) fs::create_directories(out / sub);
     int copied = 0;
     for (const auto& [id, dir] : seen) {
@@ -526,6 +645,7 @@ int run_merge(const std::string& out_dir, const std::vector<std::string>& shard_
       }
     }
     finalize(out);
+    fs::remove(out / kMergeFile);
     if (!quiet) std::fprintf(stderr, "ldy merge: %zu sequences, %d images into %s\n", seen.size(), copied, out.c_str());
   } catch (const std::exception& e) {
     std::fprintf(stderr, "ldy merge: %s\n", e.what());
@@ -575,10 +695,14 @@ int run_validate(const std::string& dir_text) {
     for (const auto& o : a.objects) {
       ++objects_per_class[o.name];
       const auto& b = o.box;
-      if (b.xmin < 1 || b.ymin < 1 || b.xmax > a.width || b.ymax > a.height || b.xmin > b.xmax || b.ymin > b.ymax)
-        defect(path.string() + ": object '" + o.name + "' box [" + std::to_string(b.xmin) + ", " +
-               std::to_string(b.ymin) + ", " + std::to_string(b.xmax) + ", " + std::to_string(b.ymax) +
-               "] is not inside the " + std::to_string(a.width) + "x" + std::to_string(a.height) + " image");
+      const std::string box = "[" + std::to_string(b.xmin) + ", " + std::to_string(b.ymin) + ", " +
+                              std::to_string(b.xmax) + ", " + std::to_string(b.ymax) + "]";
+      if (b.xmin > b.xmax || b.ymin > b.ymax)
+        defect(path.string() + ": object '" + o.name + "' box " + box + " has " +
+               (b.xmin > b.xmax ? "xmin > xmax" : "ymin > ymax"));
+      else if (b.xmin < 1 || b.ymin < 1 || b.xmax > a.width || b.ymax > a.height)
+        defect(path.string() + ": object '" + o.name + "' box " + box + " is not inside the " +
+               std::to_string(a.width) + "x" + std::to_string(a.height) + " image");
     }
   }
   // Split lists name existing images.
@@ -605,11 +729,25 @@ int run_validate(const std::string& dir_text) {
       defect(e.what());
     }
     std::map<std::string, std::string> sequence_of;
+    std::map<std::string, size_t> line_of;  // image id -> its line, 1-based
+    std::map<std::string, size_t> lines_per_sequence;
     for (size_t i = 0; i < records.size(); ++i) {
       const auto& r = records[i];
       const std::string id = stem(r.image);
       const std::string where = (dir / "groundtruth.jsonl").string() + ":" + std::to_string(i + 1);
       if (!images.count(id)) defect(where + ": '" + r.image + "' is not in JPEGImages");
+      if (line_of.count(id))
+        defect(where + ": '" + r.image + "' is also on line " + std::to_string(line_of[id]));
+      else
+        line_of[id] = i + 1;
+      ++lines_per_sequence[r.sequence.value_or("")];
+      // The annotation holds what the ground truth gives: one marker, or none.
+      if (vocs.count(id)) {
+        const size_t expected = annotations::voc_from_record(r, "").objects.size();
+        if (vocs[id].objects.size() != expected)
+          defect(annotations_by_id[id].string() + ": " + std::to_string(vocs[id].objects.size()) +
+                 " objects, but " + where + " gives " + std::to_string(expected));
+      }
       if (r.sequence) sequence_of[id] = *r.sequence;
       if (r.conditions.is_object())
         ++per_condition[r.conditions.value("time_of_day", "?") + "-" + r.conditions.value("distance", "?")];
@@ -620,8 +758,44 @@ int run_validate(const std::string& dir_text) {
           defect(where + ": center_px (" + std::to_string(c[0]) + ", " + std::to_string(c[1]) +
                  ") lies outside bbox_px");
       }
-      if (vocs.count(id) && r.bbox_px && vocs[id].objects.empty())
-        defect(where + ": a visible marker but the annotation has no object");
+    }
+    if (!records.empty())
+      for (const auto& [id, path] : images)
+        if (!line_of.count(id)) defect(path.string() + ": image has no line in groundtruth.jsonl");
+    // The manifest lists the sequences and their image counts.
+    const fs::path manifest_path = dir / "manifest.json";
+    std::ifstream manifest_in(manifest_path);
+    if (!manifest_in) {
+      defect(manifest_path.string() + ": missing (every ldy dataset with groundtruth.jsonl has one)");
+    } else {
+      try {
+        const json manifest = json::parse(manifest_in);
+        if (!manifest.is_object() || !manifest.contains("images") || !manifest["images"].is_number_unsigned())
+          defect(manifest_path.string() + ": field 'images' is missing or not a count");
+        else if (manifest["images"].get<size_t>() != records.size())
+          defect(manifest_path.string() + ": field 'images' is " + manifest["images"].dump() +
+                 " but groundtruth.jsonl has " + std::to_string(records.size()) + " lines");
+        if (!manifest.is_object() || !manifest.contains("sequences") || !manifest["sequences"].is_array()) {
+          defect(manifest_path.string() + ": field 'sequences' is missing or not a list");
+        } else {
+          for (size_t k = 0; k < manifest["sequences"].size(); ++k) {
+            const json& e = manifest["sequences"][k];
+            const std::string field = "sequences[" + std::to_string(k) + "]";
+            if (!e.is_object() || !e.contains("id") || !e["id"].is_string() || !e.contains("images") ||
+                !e["images"].is_number_unsigned()) {
+              defect(manifest_path.string() + ": field '" + field + "' lacks its id or image count");
+              continue;
+            }
+            const std::string sid = e["id"].get<std::string>();
+            const size_t have = lines_per_sequence.count(sid) ? lines_per_sequence[sid] : 0;
+            if (e["images"].get<size_t>() != have)
+              defect(manifest_path.string() + ": field '" + field + ".images' is " + e["images"].dump() +
+                     " but groundtruth.jsonl has " + std::to_string(have) + " lines of sequence " + sid);
+          }
+        }
+      } catch (const json::exception& e) {
+        defect(manifest_path.string() + ": not valid JSON: " + e.what());
+      }
     }
     for (const auto& [a, b] : {std::pair<const char*, const char*>{"train", "test"}, {"train", "val"},
                                {"val", "test"}, {"fold1_train", "fold1_test"}, {"fold2_train", "fold2_test"}}) {

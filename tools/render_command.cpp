@@ -4,6 +4,7 @@
 #include <cstdio>
 #include <filesystem>
 #include <memory>
+#include <new>
 #include <regex>
 #include <set>
 #include <vector>
@@ -40,6 +41,16 @@ bool folder_has_entries(const fs::path& dir) {
 }
 
 }  // namespace
+
+std::string rendering_error_text(const std::exception& e, int width, int height) {
+  if (!dynamic_cast<const std::bad_alloc*>(&e)) return e.what();
+  // About 16 bytes a pixel: one 8192 x 8192 frame peaked at 1.16 GB
+  // resident, a 1280 x 720 one at 151 MB (most of it the scene).
+  return "out of memory for frames of " + std::to_string(width) + " x " + std::to_string(height) +
+         " (camera.width x camera.height; rendering needs about " +
+         std::to_string(static_cast<long long>(width) * height * 16 / (1 << 20)) +
+         " MB a frame): use smaller frames, fewer --threads, or a machine with more memory";
+}
 
 int run_render(const RenderOptions& options) {
   scenes::LoadOptions load_options;
@@ -156,7 +167,7 @@ int run_render(const RenderOptions& options) {
       fs::rename(video_tmp, options.video_path);
     }
   } catch (const std::exception& e) {
-    std::fprintf(stderr, "ldy render: %s\n", e.what());
+    std::fprintf(stderr, "ldy render: %s\n", rendering_error_text(e, scene.camera.width, scene.camera.height).c_str());
     std::error_code ignored;
     if (created) fs::remove_all(out, ignored);
     if (!video_tmp.empty()) fs::remove(video_tmp, ignored);

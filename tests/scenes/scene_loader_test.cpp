@@ -139,6 +139,17 @@ INSTANTIATE_TEST_SUITE_P(
         BadInput{"camera:\n  width: 640\n  width: 1280\n", "test.yaml:3:", "camera.width: appears twice"},
         BadInput{"seed: 1\nseed: 2\n", "test.yaml:2:", "seed: appears twice"}));
 
+TEST(SceneLoader, ListsOfBoxesAndDecalsHaveALimitNamedInTheError) {
+  // 198,000 boxes took over 60 s and 3.5 GB before anything was said.
+  for (const std::string list : {"boxes", "decals"}) {
+    std::string yaml = list + ":\n";
+    for (int i = 0; i < 10000; ++i) yaml += "  - {x_m: 3}\n";
+    EXPECT_EQ(error_of(yaml), "") << list << ": 10,000 are allowed";
+    yaml += "  - {x_m: 3}\n";
+    EXPECT_EQ(error_of(yaml), "test.yaml:2:3: " + list + ": 10001 " + list + "; at most 10000 are allowed");
+  }
+}
+
 TEST(SceneLoader, DistractorsExpandIntoBoxesAndDecalsThatReload) {
   const std::string yaml = "distractors: {discs: 3, rings: 2, decoys: 1, poles: {choice: [1, 2]}, paint_lines: 2, covers: 1}\n";
   const auto first = load_scene_text(yaml, "t", LoadOptions{9, 0});

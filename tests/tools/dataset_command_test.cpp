@@ -6,13 +6,16 @@
 #include <map>
 #include <set>
 #include <sstream>
+#include <tuple>
 
 #include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
 #include <unistd.h>
 
 #include "annotations/frame_record.h"
 #include "annotations/voc.h"
 #include "tests/test_files.h"
+#include "tests/test_process.h"
 #include "tracker/frame_source.h"
 
 namespace ldy::tools {
@@ -130,6 +133,31 @@ TEST(Generate, ThreeShardsMergedEqualOneRunByteForByte) {
   EXPECT_NE(run_merge(fresh("bad_merge").string(), {shards[0], other.out_dir}, true), 0);
   // The same shard twice is refused.
   EXPECT_NE(run_merge(fresh("twice").string(), {shards[0], shards[0]}, true), 0);
+  // Two of the three shards: refused, with nothing written.
+  const fs::path partial = fresh("two_of_three");
+  ::testing::internal::CaptureStderr();
+  EXPECT_EQ(run_merge(partial.string(), {shards[0], shards[2]}, false), 1);
+  const std::string said = ::testing::internal::GetCapturedStderr();
+  EXPECT_NE(said.find("the shards hold 4 of the run's 6 sequences (missing seq0001, seq0004)"), std::string::npos)
+      << said;
+  EXPECT_FALSE(fs::exists(partial));
+  // A merge that fails on a file size limit is run again into the same
+  // folder, and gives the same bytes; other shards into it are refused.
+  const fs::path retried = fresh("retried");
+  std::string command = "(trap '' XFSZ; ulimit -f 8; " + std::string(LDY_BINARY) + " merge --quiet --out " +
+                        retried.string();
+  for (const auto& s : shards) command += " " + s;
+  const testing::ProcessResult failed = testing::run_command(command + ")");
+  ASSERT_NE(failed.status, 0) << failed.output;
+  EXPECT_NE(failed.output.find("File too large"), std::string::npos) << failed.output;
+  EXPECT_NE(run_merge(retried.string(), {shards[0], shards[1]}, true), 0);
+  ASSERT_EQ(run_merge(retried.string(), shards, true), 0);
+  const auto c = tree(retried);
+  ASSERT_EQ(a.size(), c.size());
+  for (const auto& [path, bytes] : a) {
+    ASSERT_TRUE(c.count(path)) << path;
+    EXPECT_TRUE(bytes == c.at(path)) << path;
+  }
 }
 
 TEST(Generate, ResumesAfterAKillWithoutDuplicatesOrTruncatedFiles) {
@@ -157,6 +185,51 @@ TEST(Generate, ResumesAfterAKillWithoutDuplicatesOrTruncatedFiles) {
     ASSERT_TRUE(b.count(path)) << path;
     EXPECT_TRUE(bytes == b.at(path)) << path;
   }
+}
+
+TEST(Generate, ResumeComparesTheScenesContentNotItsPath) {
+  const fs::path reference = fresh("resume_reference");
+  ASSERT_EQ(run_generate(options(reference.string())), 0);
+  const std::string scene = tiny_scene();
+  const std::string original = slurp(scene);
+  auto killed_run = [&](const fs::path& out) {
+    const std::string command = std::string("LDY_TEST_KILL_AFTER_FRAMES=7 ") + LDY_BINARY +
+                                " generate --quiet --scene " + scene + " --sequences 6 --frames 3 --seed 5 --out " +
+                                out.string();
+    ASSERT_NE(std::system(command.c_str()), 0) << "the run should have been killed";
+  };
+  // Edited between the kill and the resume (the width): refused, nothing added.
+  const fs::path edited = fresh("resume_edited");
+  killed_run(edited);
+  const auto before = tree(edited);
+  GenerateOptions o = options(edited.string());  // (rewrites the scene file: edit it after)
+  o.scene_path = scene;
+  o.resume = true;
+  std::ofstream(scene) << std::string(original).replace(original.find("width: 128"), 10, "width: 160");
+  EXPECT_EQ(run_generate(o), 2);
+  EXPECT_EQ(tree(edited), before);
+  std::ofstream(scene) << original;
+  // The same file under another name (a link to it): resumed under the name
+  // the run started with, byte-identical to an uninterrupted run.
+  const fs::path renamed = fresh("resume_renamed");
+  killed_run(renamed);
+  const fs::path link = fresh("tiny_link.yaml");
+  fs::create_symlink(scene, link);
+  o.out_dir = renamed.string();
+  o.scene_path = link.string();
+  ASSERT_EQ(run_generate(o), 0);
+  const auto a = tree(reference), b = tree(renamed);
+  ASSERT_EQ(a.size(), b.size());
+  for (const auto& [path, bytes] : a) {
+    ASSERT_TRUE(b.count(path)) << path;
+    EXPECT_TRUE(bytes == b.at(path)) << path;
+  }
+  // A finished set resumed after an edit: refused too, not "already complete".
+  std::ofstream(scene) << std::string(original).replace(original.find("width: 128"), 10, "width: 160");
+  o.scene_path = scene;
+  EXPECT_EQ(run_generate(o), 2);
+  std::ofstream(scene) << original;
+  EXPECT_EQ(run_generate(o), 0);
 }
 
 TEST(Generate, RefusesBadInputAndWritesNothing) {
@@ -248,6 +321,74 @@ TEST_F(Validate, ATruncatedJpegIsADefectAndTrackingItIsAnError) {
     error = e.what();
   }
   EXPECT_NE(error.find(image.string() + ": is truncated"), std::string::npos) << error;
+}
+
+// What run_validate printed, and its exit code.
+std::pair<int, std::string> validate_output(const fs::path& d) {
+  ::testing::internal::CaptureStdout();
+  const int code = run_validate(d.string());
+  return {code, ::testing::internal::GetCapturedStdout()};
+}
+
+TEST_F(Validate, DeletedAndDuplicatedGroundTruthLinesAreDefects) {
+  const fs::path d = copy("gt_lines");
+  const fs::path gt = d / "groundtruth.jsonl";
+  std::vector<std::string> l = lines(gt);
+  ASSERT_EQ(l.size(), 6u);
+  const std::string deleted_image = nlohmann::json::parse(l[1])["image"].get<std::string>();
+  const std::string duplicated_image = nlohmann::json::parse(l[3])["image"].get<std::string>();
+  std::ofstream out(gt, std::ios::trunc);
+  for (size_t i = 0; i < l.size(); ++i)
+    if (i != 1) out << l[i] << "\n";
+  out << l[3] << "\n";  // line 6 repeats line 3 (the old line 4)
+  out.close();
+  const auto [code, said] = validate_output(d);
+  EXPECT_EQ(code, 1);
+  EXPECT_NE(said.find((d / deleted_image).string() + ": image has no line in groundtruth.jsonl"), std::string::npos)
+      << said;
+  EXPECT_NE(said.find(gt.string() + ":6: '" + duplicated_image + "' is also on line 3"), std::string::npos) << said;
+}
+
+TEST_F(Validate, AMissingBrokenOrStaleManifestIsADefect) {
+  const fs::path missing = copy("no_manifest");
+  fs::remove(missing / "manifest.json");
+  auto [code, said] = validate_output(missing);
+  EXPECT_EQ(code, 1);
+  EXPECT_NE(said.find((missing / "manifest.json").string() + ": missing"), std::string::npos) << said;
+  const fs::path broken = copy("broken_manifest");
+  fs::resize_file(broken / "manifest.json", 40);
+  std::tie(code, said) = validate_output(broken);
+  EXPECT_EQ(code, 1);
+  EXPECT_NE(said.find((broken / "manifest.json").string() + ": not valid JSON"), std::string::npos) << said;
+  const fs::path stale = copy("stale_manifest");
+  auto manifest = nlohmann::json::parse(slurp(stale / "manifest.json"));
+  manifest["images"] = 7;
+  manifest["sequences"][0]["images"] = 3;
+  std::ofstream(stale / "manifest.json") << manifest.dump(2);
+  std::tie(code, said) = validate_output(stale);
+  EXPECT_EQ(code, 1);
+  EXPECT_NE(said.find("manifest.json: field 'images' is 7 but groundtruth.jsonl has 6 lines"), std::string::npos)
+      << said;
+  EXPECT_NE(said.find("manifest.json: field 'sequences[0].images' is 3 but groundtruth.jsonl has 2 lines of "
+                      "sequence seq0000"),
+            std::string::npos)
+      << said;
+}
+
+TEST_F(Validate, TwoObjectsInAnImageAndInvertedBoxesAreNamed) {
+  const fs::path d = copy("two_objects");
+  const fs::path xml = d / "Annotations" / (first_id(d) + ".xml");
+  auto a = annotations::read_voc(xml.string());
+  ASSERT_EQ(a.objects.size(), 1u);
+  a.objects.push_back(a.objects[0]);
+  std::swap(a.objects[1].box.xmin, a.objects[1].box.xmax);
+  a.objects[1].box.xmax = a.objects[1].box.xmin - 3;
+  annotations::write_voc(xml.string(), a);
+  const auto [code, said] = validate_output(d);
+  EXPECT_EQ(code, 1);
+  EXPECT_NE(said.find(xml.string() + ": 2 objects, but "), std::string::npos) << said;
+  EXPECT_NE(said.find("has xmin > xmax"), std::string::npos) << said;
+  EXPECT_EQ(said.find("is not inside"), std::string::npos) << said;
 }
 
 TEST_F(Validate, SplitListNamesAMissingImage) {

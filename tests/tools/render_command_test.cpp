@@ -129,6 +129,21 @@ TEST(RenderCommand, UnwritableFolderIsAClearErrorAndLeavesNothing) {
   EXPECT_FALSE(fs::exists(o.out_dir));
 }
 
+TEST(RenderCommand, RunningOutOfMemoryNamesTheFrameSizeAndLeavesNothing) {
+  // 8192 x 8192 under a 1.2 GB address-space limit used to end in a bare
+  // "std::bad_alloc".
+  const std::string scene = write_scene("huge_frames", "camera: {width: 8192, height: 8192}\n");
+  const fs::path out = fresh("huge_frames_out");
+  const testing::ProcessResult r = testing::run_command("(ulimit -v 1200000; " + std::string(LDY_BINARY) +
+                                                        " render --frames 1 --quiet --out " + out.string() +
+                                                        " --scene " + scene + ")");
+  EXPECT_EQ(r.status, 1) << r.output;
+  EXPECT_NE(r.output.find("ldy render: out of memory for frames of 8192 x 8192 (camera.width x camera.height"),
+            std::string::npos)
+      << r.output;
+  EXPECT_FALSE(fs::exists(out));
+}
+
 TEST(RenderCommand, AFileSizeLimitIsAnErrorNamingTheFrameAndLeavesNoTruncatedFrame) {
   // Used to exit 0 with every PNG cut at 102,400 bytes (libpng's write
   // error was printed and ignored), and `ldy validate` passed the set.
