@@ -271,12 +271,23 @@ fs::path Validate::clean_;
 
 std::string first_id(const fs::path& dir) { return lines(dir / "ImageSets/Main/train.txt").at(0); }
 
+// What run_validate printed, and its exit code.
+std::pair<int, std::string> validate_output(const fs::path& d) {
+  ::testing::internal::CaptureStdout();
+  const int code = run_validate(d.string());
+  return {code, ::testing::internal::GetCapturedStdout()};
+}
+
 TEST_F(Validate, CleanDatasetPasses) { EXPECT_EQ(run_validate(clean_.string()), 0); }
 
 TEST_F(Validate, MissingAnnotation) {
   const fs::path d = copy("missing_xml");
   fs::remove(d / "Annotations" / (first_id(d) + ".xml"));
-  EXPECT_EQ(run_validate(d.string()), 1);
+  const auto [code, said] = validate_output(d);
+  EXPECT_EQ(code, 1);
+  EXPECT_NE(said.find("DEFECT " + (d / "JPEGImages" / (first_id(d) + ".jpg")).string() + ": image has no annotation"),
+            std::string::npos)
+      << said;
 }
 
 TEST_F(Validate, BoxOutsideTheImage) {
@@ -286,7 +297,10 @@ TEST_F(Validate, BoxOutsideTheImage) {
   ASSERT_FALSE(a.objects.empty());
   a.objects[0].box.xmax = a.width + 5;
   annotations::write_voc(xml.string(), a);
-  EXPECT_EQ(run_validate(d.string()), 1);
+  const auto [code, said] = validate_output(d);
+  EXPECT_EQ(code, 1);
+  EXPECT_NE(said.find(xml.string() + ": object 'marker' box ["), std::string::npos) << said;
+  EXPECT_NE(said.find("] is not inside the 128x80 image"), std::string::npos) << said;
 }
 
 TEST_F(Validate, CentreOutsideTheBox) {
@@ -298,7 +312,9 @@ TEST_F(Validate, CentreOutsideTheBox) {
       break;
     }
   annotations::write_records((d / "groundtruth.jsonl").string(), records);
-  EXPECT_EQ(run_validate(d.string()), 1);
+  const auto [code, said] = validate_output(d);
+  EXPECT_EQ(code, 1);
+  EXPECT_NE(said.find(") lies outside bbox_px"), std::string::npos) << said;
 }
 
 TEST_F(Validate, ATruncatedJpegIsADefectAndTrackingItIsAnError) {
@@ -321,13 +337,6 @@ TEST_F(Validate, ATruncatedJpegIsADefectAndTrackingItIsAnError) {
     error = e.what();
   }
   EXPECT_NE(error.find(image.string() + ": is truncated"), std::string::npos) << error;
-}
-
-// What run_validate printed, and its exit code.
-std::pair<int, std::string> validate_output(const fs::path& d) {
-  ::testing::internal::CaptureStdout();
-  const int code = run_validate(d.string());
-  return {code, ::testing::internal::GetCapturedStdout()};
 }
 
 TEST_F(Validate, DeletedAndDuplicatedGroundTruthLinesAreDefects) {
@@ -394,16 +403,25 @@ TEST_F(Validate, TwoObjectsInAnImageAndInvertedBoxesAreNamed) {
 TEST_F(Validate, SplitListNamesAMissingImage) {
   const fs::path d = copy("bad_list");
   std::ofstream(d / "ImageSets/Main/val.txt", std::ios::app) << "seq9999_00000\n";
-  EXPECT_EQ(run_validate(d.string()), 1);
+  const auto [code, said] = validate_output(d);
+  EXPECT_EQ(code, 1);
+  EXPECT_NE(said.find("val.txt:" + std::to_string(lines(d / "ImageSets/Main/val.txt").size()) +
+                      ": 'seq9999_00000' has no image or annotation"),
+            std::string::npos)
+      << said;
 }
 
 TEST_F(Validate, BrokenXmlAndSequenceLeak) {
   const fs::path d = copy("broken_xml");
   std::ofstream(d / "Annotations" / (first_id(d) + ".xml")) << "<annotation><filename>x";
-  EXPECT_EQ(run_validate(d.string()), 1);
+  auto [code, said] = validate_output(d);
+  EXPECT_EQ(code, 1);
+  EXPECT_NE(said.find("DEFECT " + (d / "Annotations" / (first_id(d) + ".xml")).string()), std::string::npos) << said;
   const fs::path leak = copy("leak");
   std::ofstream(leak / "ImageSets/Main/test.txt", std::ios::app) << first_id(leak) << "\n";
-  EXPECT_EQ(run_validate(leak.string()), 1);
+  std::tie(code, said) = validate_output(leak);
+  EXPECT_EQ(code, 1);
+  EXPECT_NE(said.find(" is in both train and test"), std::string::npos) << said;
 }
 
 TEST_F(Validate, ConvertsToYoloAndCocoAndRefusesAnUnknownFormat) {

@@ -68,8 +68,9 @@ std::vector<int> ranks_at(const std::string& ground, int altitude) {
     EXPECT_TRUE(r.truth.center_px && r.truth.visible_fraction > 0.99) << "the scene should show the whole marker";
     std::vector<RingProposal> proposals;
     ranks.push_back(rank_of_marker(r, &proposals));
-    if (ranks.back() >= 0)
+    if (ranks.back() >= 0) {
       EXPECT_LE(proposals[ranks.back()].width_px, 1.3 * *r.truth.marker_width_px) << ground << " " << altitude;
+    }
   }
   return ranks;
 }
