@@ -35,13 +35,11 @@ class RayScene {
   // a shadow ray that misses it cannot be blocked. Empty without casters.
   const Eigen::AlignedBox3f& shadow_casters_box() const { return shadow_casters_box_; }
   unsigned ground_geometry() const { return ground_id_; }
-  unsigned ground_skirt_geometry() const { return skirt_id_; }
   unsigned marker_geometry() const { return marker_id_; }
   unsigned boxes_geometry() const { return boxes_id_; }
   unsigned decals_geometry() const { return decals_id_; }
   // Reflectance of decal `index` at world (x, y), or -1 outside its shape.
   double decal_albedo(unsigned index, double x, double y) const;
-  bool is_ground(unsigned geom_id) const { return geom_id == ground_id_ || geom_id == skirt_id_; }
 
   const GroundTexture& ground_texture() const { return *ground_texture_; }
   const MarkerPattern& marker_pattern() const { return marker_pattern_; }

@@ -178,7 +178,6 @@ struct SceneDescription {
   // Pose of the camera at a time (seconds since frame 0), from the trajectory
   // and the marker position; without wind (FrameRenderer adds it).
   CameraPose camera_pose_at(double time_s) const;
-  CameraPose camera_pose(int frame) const { return camera_pose_at(trajectory.time_s(frame)); }
   SkyLight sky_light() const;
 };
 
