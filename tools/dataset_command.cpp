@@ -7,7 +7,9 @@
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <functional>
 #include <map>
+#include <optional>
 #include <set>
 #include <sstream>
 
@@ -424,6 +426,18 @@ void remove_stale_temporaries(const fs::path& dir) {
   }
 }
 
+// The JSON of a marker file (.ldy-run.json, .ldy-merge.json): nullopt when
+// absent, null when unreadable or broken (it then matches no run).
+std::optional<json> read_marker_file(const fs::path& path) {
+  std::ifstream in(path);
+  if (!in) return std::nullopt;
+  try {
+    return json::parse(in);
+  } catch (const json::exception&) {
+    return json();
+  }
+}
+
 bool has_entries(const fs::path& dir) {
   std::error_code ec;
   return fs::is_directory(dir, ec) && !fs::is_empty(dir, ec);
@@ -470,14 +484,8 @@ int run_generate(const GenerateOptions& o) {
                    out.c_str());
       return 2;
     }
-    std::ifstream in(out / kRunFile);
-    json previous;
-    if (in) {
-      try {
-        previous = json::parse(in);
-      } catch (const json::exception&) {
-      }
-    }
+    const std::optional<json> run_file = read_marker_file(out / kRunFile);
+    const json previous = run_file.value_or(json());
     // The same scene file under another name (an absolute path, another
     // working folder) continues under the name the run started with, so
     // that every sequence records the same one.
@@ -512,7 +520,7 @@ int run_generate(const GenerateOptions& o) {
       std::fprintf(stderr, "ldy generate: %s\n", e.what());
       return 2;
     }
-    if (!in && fs::exists(out / "manifest.json")) {
+    if (!run_file && fs::exists(out / "manifest.json")) {
       std::fprintf(stderr, "ldy generate: %s is already complete\n", out.c_str());
       return 0;
     }
@@ -556,7 +564,8 @@ int run_generate(const GenerateOptions& o) {
     }
     Progress progress(total_frames, o.quiet);
     int frames_written = 0;
-    const RunIdentity identity{given.scene_path, base_seed, plan_fingerprint(plan), static_cast<int>(plan.size())};
+    const RunIdentity identity{given.scene_path, base_seed, run["plan"].get<std::string>(),
+                               static_cast<int>(plan.size())};
     for (const SequencePlan* s : todo) render_sequence(*s, identity, out, arena, progress, frames_written);
     finalize(out);
     fs::remove(out / kRunFile);
@@ -579,17 +588,10 @@ int run_merge(const std::string& out_dir, const std::vector<std::string>& shard_
     // into the same folder: what it copied is copied again.
     const json merge = {{"shards", shard_dirs}};
     if (has_entries(out)) {
-      std::ifstream in(out / kMergeFile);
-      json previous;
-      if (in) {
-        try {
-          previous = json::parse(in);
-        } catch (const json::exception&) {
-        }
-      }
-      if (!in) throw std::runtime_error(out.string() + " is not empty");
-      if (previous != merge)
-        throw std::runtime_error(out.string() + " holds an unfinished merge of other shards (" + previous.dump() +
+      const std::optional<json> previous = read_marker_file(out / kMergeFile);
+      if (!previous) throw std::runtime_error(out.string() + " is not empty");
+      if (*previous != merge)
+        throw std::runtime_error(out.string() + " holds an unfinished merge of other shards (" + previous->dump() +
                                  "); merge those again, or into a new folder");
     }
     std::optional<json> identity;
@@ -653,6 +655,47 @@ int run_merge(const std::string& out_dir, const std::vector<std::string>& shard_
   }
   return 0;
 }
+
+namespace {
+
+// A dataset's manifest.json against its ground truth: present, valid JSON,
+// and counting the images it has, in all and per sequence.
+void check_manifest(const fs::path& path, size_t lines, const std::map<std::string, size_t>& lines_per_sequence,
+                    const std::function<void(const std::string&)>& defect) {
+  const std::string where = path.string() + ": ";
+  std::ifstream in(path);
+  if (!in) return defect(where + "missing (every ldy dataset with groundtruth.jsonl has one)");
+  json manifest;
+  try {
+    manifest = json::parse(in);
+  } catch (const json::exception& e) {
+    return defect(where + "not valid JSON: " + e.what());
+  }
+  if (!manifest.is_object() || !manifest.contains("images") || !manifest["images"].is_number_unsigned())
+    defect(where + "field 'images' is missing or not a count");
+  else if (manifest["images"].get<size_t>() != lines)
+    defect(where + "field 'images' is " + manifest["images"].dump() + " but groundtruth.jsonl has " +
+           std::to_string(lines) + " lines");
+  if (!manifest.is_object() || !manifest.contains("sequences") || !manifest["sequences"].is_array())
+    return defect(where + "field 'sequences' is missing or not a list");
+  for (size_t k = 0; k < manifest["sequences"].size(); ++k) {
+    const json& e = manifest["sequences"][k];
+    const std::string field = "sequences[" + std::to_string(k) + "]";
+    if (!e.is_object() || !e.contains("id") || !e["id"].is_string() || !e.contains("images") ||
+        !e["images"].is_number_unsigned()) {
+      defect(where + "field '" + field + "' lacks its id or image count");
+      continue;
+    }
+    const std::string id = e["id"].get<std::string>();
+    const auto it = lines_per_sequence.find(id);
+    const size_t have = it == lines_per_sequence.end() ? 0 : it->second;
+    if (e["images"].get<size_t>() != have)
+      defect(where + "field '" + field + ".images' is " + e["images"].dump() + " but groundtruth.jsonl has " +
+             std::to_string(have) + " lines of sequence " + id);
+  }
+}
+
+}  // namespace
 
 int run_validate(const std::string& dir_text) {
   const fs::path dir(dir_text);
@@ -762,41 +805,7 @@ int run_validate(const std::string& dir_text) {
     if (!records.empty())
       for (const auto& [id, path] : images)
         if (!line_of.count(id)) defect(path.string() + ": image has no line in groundtruth.jsonl");
-    // The manifest lists the sequences and their image counts.
-    const fs::path manifest_path = dir / "manifest.json";
-    std::ifstream manifest_in(manifest_path);
-    if (!manifest_in) {
-      defect(manifest_path.string() + ": missing (every ldy dataset with groundtruth.jsonl has one)");
-    } else {
-      try {
-        const json manifest = json::parse(manifest_in);
-        if (!manifest.is_object() || !manifest.contains("images") || !manifest["images"].is_number_unsigned())
-          defect(manifest_path.string() + ": field 'images' is missing or not a count");
-        else if (manifest["images"].get<size_t>() != records.size())
-          defect(manifest_path.string() + ": field 'images' is " + manifest["images"].dump() +
-                 " but groundtruth.jsonl has " + std::to_string(records.size()) + " lines");
-        if (!manifest.is_object() || !manifest.contains("sequences") || !manifest["sequences"].is_array()) {
-          defect(manifest_path.string() + ": field 'sequences' is missing or not a list");
-        } else {
-          for (size_t k = 0; k < manifest["sequences"].size(); ++k) {
-            const json& e = manifest["sequences"][k];
-            const std::string field = "sequences[" + std::to_string(k) + "]";
-            if (!e.is_object() || !e.contains("id") || !e["id"].is_string() || !e.contains("images") ||
-                !e["images"].is_number_unsigned()) {
-              defect(manifest_path.string() + ": field '" + field + "' lacks its id or image count");
-              continue;
-            }
-            const std::string sid = e["id"].get<std::string>();
-            const size_t have = lines_per_sequence.count(sid) ? lines_per_sequence[sid] : 0;
-            if (e["images"].get<size_t>() != have)
-              defect(manifest_path.string() + ": field '" + field + ".images' is " + e["images"].dump() +
-                     " but groundtruth.jsonl has " + std::to_string(have) + " lines of sequence " + sid);
-          }
-        }
-      } catch (const json::exception& e) {
-        defect(manifest_path.string() + ": not valid JSON: " + e.what());
-      }
-    }
+    check_manifest(dir / "manifest.json", records.size(), lines_per_sequence, defect);
     for (const auto& [a, b] : {std::pair<const char*, const char*>{"train", "test"}, {"train", "val"},
                                {"val", "test"}, {"fold1_train", "fold1_test"}, {"fold2_train", "fold2_test"}}) {
       std::set<std::string> seqs_a;
