@@ -1,5 +1,6 @@
 #!/usr/bin/env bash
 # Installs the Debian 12 packages ldy needs, only those that are missing.
+# --cluster adds those of the cluster tests (below).
 # Idempotent: a second run installs nothing and does not touch apt's lists.
 set -euo pipefail
 
@@ -18,6 +19,16 @@ packages=(
   libbenchmark-dev                                               # bench/ (optional: skipped without it)
   python3 python3-torchvision                                    # tests: the real VOC/COCO readers
 )
+# --cluster (README's test command, .ci/run): what the cluster scripts' tests
+# need, a one-node Slurm cluster and the Kubernetes API's models
+# (tests/cluster/). Without it those two tests report themselves skipped, and
+# no daemon package lands on a machine that only generates and tracks.
+for arg in "$@"; do
+  case $arg in
+    --cluster) packages+=(slurmctld slurmd slurm-client munge python3-kubernetes) ;;
+    *) echo "usage: $0 [--cluster]" >&2; exit 2 ;;
+  esac
+done
 # onnxruntime, the ONNX reader the tests check the exported model with, is no
 # Debian package: it comes from the npm registry (onnxruntime-node, CPU build
 # inside the package; --ignore-scripts skips its optional GPU download) into

@@ -61,3 +61,15 @@ ldy_test(test_evaluation evaluation/metrics_test.cpp)
 target_link_libraries(test_evaluation PRIVATE ldy_evaluation)
 ldy_test(test_landing landing/drone_test.cpp landing/controller_test.cpp landing/landing_run_test.cpp)
 target_link_libraries(test_landing PRIVATE ldy_landing nlohmann_json::nlohmann_json)
+
+# The cluster scripts (docs/cluster.md): scripts/cluster/slurm-*.sbatch on a
+# real one-node Slurm cluster that the test starts and stops, and the
+# Kubernetes manifest against the API's models. Both report themselves
+# skipped without what scripts/install-deps.sh --cluster installs.
+add_test(NAME cluster.slurm
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cluster/slurm_test.sh $<TARGET_FILE:ldy> ${PROJECT_SOURCE_DIR})
+set_tests_properties(cluster.slurm PROPERTIES TIMEOUT 900 SKIP_RETURN_CODE 77)
+add_test(NAME cluster.k8s_manifest
+         COMMAND ${LDY_SYSTEM_PYTHON3} ${CMAKE_CURRENT_SOURCE_DIR}/cluster/k8s_manifest_check.py
+                 ${PROJECT_SOURCE_DIR} --self-test)
+set_tests_properties(cluster.k8s_manifest PROPERTIES SKIP_RETURN_CODE 77)
