@@ -258,12 +258,18 @@ void check_yolo(const fs::path& dir, Defects& defects) {
   if (data["nc"] && data["nc"].as<int>(-1) != classes)
     defects.add(yaml_path.string(), "nc does not match the number of names");
   if (classes == 0) defects.add(yaml_path.string(), "'names' is missing or empty");
-  const fs::path root = data["path"] ? fs::path(data["path"].as<std::string>()) : dir;
-  if (!fs::is_directory(root)) defects.add(yaml_path.string(), "path '" + root.string() + "' is not a folder");
+  fs::path root = dir;
+  if (data["path"]) {
+    if (data["path"].IsScalar()) root = fs::path(data["path"].Scalar());
+    else defects.add(yaml_path.string(), "'path' must be a folder name");
+  }
+  std::error_code ec;
+  if (!fs::is_directory(root, ec)) defects.add(yaml_path.string(), "path '" + root.string() + "' is not a folder");
   std::set<std::string> checked_labels;
   auto check_image = [&](const fs::path& image, const std::string& where) {
     const std::string label = ultralytics_label_path(image.string());
-    if (!fs::is_regular_file(label)) {
+    std::error_code ec;
+    if (!fs::is_regular_file(label, ec)) {
       defects.add(where, "Ultralytics looks for " + label + ", which does not exist (it would train on the image "
                          "as one without objects)");
     } else if (checked_labels.insert(label).second) {
@@ -271,25 +277,41 @@ void check_yolo(const fs::path& dir, Defects& defects) {
     }
   };
   for (const char* split : {"train", "val", "test"}) {
-    if (!data[split]) {
+    const YAML::Node node = data[split];
+    if (!node) {
       if (std::string(split) != "test") defects.add(yaml_path.string(), std::string("'") + split + "' is missing");
       continue;
     }
-    const fs::path entry = root / data[split].as<std::string>();
-    if (fs::is_directory(entry)) {
-      if (entry.string().find("/images") == std::string::npos)
-        defects.add(yaml_path.string(), std::string(split) + ": " + entry.string() + " has no '/images/' to swap for '/labels/'");
-      for (const auto& e : fs::directory_iterator(entry))
-        if (e.is_regular_file() && is_image_file(e.path())) check_image(e.path(), e.path().string());
-    } else if (fs::is_regular_file(entry)) {
-      for (const auto& [line, number] : read_id_list(entry.string())) {
-        const fs::path image = line.rfind("./", 0) == 0 ? entry.parent_path() / line.substr(2) : fs::path(line);
-        const std::string where = entry.string() + ":" + std::to_string(number);
-        if (!fs::is_regular_file(image)) defects.add(where, image.string() + " does not exist");
-        else check_image(image, where);
+    // Ultralytics takes one folder or list file, or a list of them.
+    std::vector<std::string> entries;
+    if (node.IsScalar()) entries.push_back(node.Scalar());
+    else if (node.IsSequence())
+      for (const YAML::Node& item : node)
+        if (item.IsScalar()) entries.push_back(item.Scalar());
+    if (entries.empty() || (node.IsSequence() && entries.size() != node.size())) {
+      defects.add(yaml_path.string(), std::string("'") + split + "' must be a path or a list of paths");
+      continue;
+    }
+    for (const std::string& name : entries) {
+      const fs::path entry = root / name;
+      std::error_code ec;
+      if (fs::is_directory(entry, ec)) {
+        if (entry.string().find("/images") == std::string::npos)
+          defects.add(yaml_path.string(), std::string(split) + ": " + entry.string() + " has no '/images/' to swap for '/labels/'");
+        for (fs::directory_iterator it(entry, ec), end; !ec && it != end; it.increment(ec))
+          if (it->is_regular_file(ec) && is_image_file(it->path())) check_image(it->path(), it->path().string());
+        if (ec) defects.add(yaml_path.string(), std::string(split) + ": " + entry.string() + ": " + ec.message());
+      } else if (fs::is_regular_file(entry, ec)) {
+        for (const auto& [line, number] : read_id_list(entry.string())) {
+          const fs::path image = line.rfind("./", 0) == 0 ? entry.parent_path() / line.substr(2) : fs::path(line);
+          const std::string where = entry.string() + ":" + std::to_string(number);
+          if (!fs::is_regular_file(image, ec)) defects.add(where, image.string() + " does not exist");
+          else check_image(image, where);
+        }
+      } else {
+        defects.add(yaml_path.string(), std::string(split) + ": " + entry.string() + " does not exist" +
+                                            (ec ? " (" + ec.message() + ")" : ""));
       }
-    } else {
-      defects.add(yaml_path.string(), std::string(split) + ": " + entry.string() + " does not exist");
     }
   }
   const fs::path obj_data = dir / "obj.data";
@@ -327,10 +349,16 @@ std::vector<ReaderDefect> check_for_reader(const std::string& dir, Reader reader
     defects.add(dir, "not a folder");
     return defects.take();
   }
-  switch (reader) {
-    case Reader::kVoc: check_voc(dir, defects); break;
-    case Reader::kCoco: check_coco(dir, defects); break;
-    case Reader::kYolo: check_yolo(dir, defects); break;
+  // A file the checks could not get through (an unreadable entry, a value of
+  // an unexpected type) is a defect of the folder, not a crash.
+  try {
+    switch (reader) {
+      case Reader::kVoc: check_voc(dir, defects); break;
+      case Reader::kCoco: check_coco(dir, defects); break;
+      case Reader::kYolo: check_yolo(dir, defects); break;
+    }
+  } catch (const std::exception& e) {
+    defects.add(dir, std::string("could not be checked to the end: ") + e.what());
   }
   return defects.take();
 }

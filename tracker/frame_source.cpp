@@ -40,7 +40,10 @@ class SizeCheck {
 class VideoSource : public FrameSource {
  public:
   VideoSource(const std::string& path, double fps) : path_(path) {
-    if (!capture_.open(path)) throw std::runtime_error(path + ": cannot open the video (unreadable or not a video)");
+    // FFmpeg only: the same decoder on every machine, and no fall-back to
+    // GStreamer, which takes seconds to reject a file that is not a video.
+    if (!capture_.open(path, cv::CAP_FFMPEG))
+      throw std::runtime_error(path + ": cannot open the video (unreadable or not a video)");
     const double container_fps = capture_.get(cv::CAP_PROP_FPS);
     fps_ = container_fps > 0.0 && container_fps < 1000.0 ? container_fps : fps;
   }

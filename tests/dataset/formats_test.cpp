@@ -257,6 +257,31 @@ TEST_F(Formats, ValidateForReadersNamesEachDefect) {
   EXPECT_TRUE(has_defect(d, "class 3 is not in 0..0")) << describe(d);
 }
 
+// Found by fuzz/reader_rules_fuzzer.cpp: a data.yaml whose split entry was a
+// 300-character path made std::filesystem throw ("File name too long") out of
+// check_for_reader, and a list of folders (which Ultralytics takes) threw a
+// YAML conversion error. Each is now a defect naming data.yaml, or checked.
+TEST_F(Formats, YoloDataYamlOfAnyShapeIsCheckedNotThrown) {
+  const fs::path yolo = converted(tiny_, ExportFormat::kYolo, "formats_yaml_shapes");
+  const std::string original = slurp(yolo / "data.yaml");
+  auto with_train = [&](const std::string& value) {
+    std::string text = original;
+    const size_t at = text.find("train: images/train\n");
+    EXPECT_NE(at, std::string::npos) << text;
+    text.replace(at, std::string("train: images/train\n").size(), "train: " + value + "\n");
+    std::ofstream(yolo / "data.yaml", std::ios::trunc) << text;
+    return check_for_reader(yolo.string(), Reader::kYolo);
+  };
+  auto d = with_train("[images/train, images/val]");
+  EXPECT_TRUE(d.empty()) << describe(d);
+  d = with_train("{folder: images/train}");
+  EXPECT_TRUE(has_defect(d, "'train' must be a path or a list of paths")) << describe(d);
+  d = with_train(std::string(300, 'x'));
+  EXPECT_TRUE(has_defect(d, "data.yaml")) << describe(d);
+  EXPECT_TRUE(has_defect(d, "train: ")) << describe(d);
+  EXPECT_TRUE(has_defect(d, "does not exist (File name too long)")) << describe(d);
+}
+
 TEST_F(Formats, ConvertRefusesWhatValidateWouldCatchAndWritesNothing) {
   struct Case {
     std::string name, damage_xml_from, damage_xml_to, expected;

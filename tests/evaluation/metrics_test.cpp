@@ -7,6 +7,9 @@
 #include <filesystem>
 #include <fstream>
 
+#include <OpenImageIO/imageio.h>
+#include <nlohmann/json.hpp>
+
 #include "evaluation/report.h"
 #include "tests/test_files.h"
 
@@ -60,10 +63,11 @@ TEST(Eval, TheGroundTruthAsPredictionsScoresPerfectly) {
   EXPECT_EQ(m.groups.at("far").frames + m.groups.at("close").frames, 10);
 }
 
-TEST(Eval, KnownPerturbationsGiveTheExpectedNumbers) {
-  const auto truth = truth_frames();
+// Frames 0-3 shifted 10 px right (IoU 30/50 = 0.6) with the direction 10
+// degrees off, frame 4 without output, frame 5 without a direction, and a
+// box on frame 9, which has no marker.
+std::vector<Prediction> perturbed_predictions(const std::vector<annotations::FrameRecord>& truth) {
   auto predictions = as_predictions(truth);
-  // Frames 0-3: shifted 10 px right: IoU of two 40 px boxes offset by 10 = 30/50 = 0.6.
   for (int i = 0; i < 4; ++i) {
     auto& r = predictions[i].record;
     (*r.center_px)[0] += 10;
@@ -71,12 +75,17 @@ TEST(Eval, KnownPerturbationsGiveTheExpectedNumbers) {
     (*r.bbox_px)[2] += 10;
     *r.direction_deg += 350;  // wraps to an error of 10 degrees
   }
-  // Frame 4: no output at all. Frame 5: direction unknown. Frame 9 (no marker): a box.
   predictions[4].record.center_px.reset();
   predictions[4].record.bbox_px.reset();
   predictions[4].record.direction_deg.reset();
   predictions[5].record.direction_deg.reset();
   predictions[9].record.bbox_px = std::array<double, 4>{0, 0, 10, 10};
+  return predictions;
+}
+
+TEST(Eval, KnownPerturbationsGiveTheExpectedNumbers) {
+  const auto truth = truth_frames();
+  const auto predictions = perturbed_predictions(truth);
   const MethodMetrics m = evaluate("perturbed", truth, predictions, false, "p.jsonl");
   const GroupMetrics& all = m.groups.at("all");
   const size_t at50 = 4, at70 = 6;
@@ -182,11 +191,47 @@ TEST(Eval, BrokenPredictionLinesNameTheFileAndLine) {
 TEST(Eval, TheReportHasTablesAndPlots) {
   const auto truth = truth_frames();
   const fs::path out = ldy::testing::fresh_path("report");
-  const std::string md = write_report(out.string(), "data", {evaluate("truth", truth, as_predictions(truth), false, "t")});
-  EXPECT_NE(md.find("| truth |"), std::string::npos);
-  for (const char* f : {"metrics.json", "report.md", "precision_iou.png", "recall_iou.png", "cle_cdf.png",
-                        "cle_altitude.png", "recall_altitude.png", "pde_cdf.png"})
-    EXPECT_TRUE(fs::exists(out / f)) << f;
+  const std::string md =
+      write_report(out.string(), "data",
+                   {evaluate("truth", truth, as_predictions(truth), false, "t"),
+                    evaluate("perturbed", truth, perturbed_predictions(truth), false, "p")});
+  // Tables 7-8 (far, close, all; P and R at IoU 0.5). Perturbed: far 4 of 5
+  // found, no false box; close 3 of 3 and the box on frame 9; all 7/8 and 7/8.
+  EXPECT_NE(md.find("| truth | 1.00 | 1.00 | 1.00 | 1.00 | 1.00 | 1.00 |"), std::string::npos) << md;
+  EXPECT_NE(md.find("| perturbed | 1.00 | 0.80 | 0.75 | 1.00 | 0.88 | 0.88 |"), std::string::npos) << md;
+  // Centre error over the 7 frames it boxed: 4 at 10 px, 3 at 0: mean 5.71, median 10.
+  EXPECT_NE(md.find("| perturbed | all | 7 | 5.71 |"), std::string::npos) << md;
+  EXPECT_NE(md.find("| perturbed | 6 | 6.67 |"), std::string::npos) << md;  // direction: 4 x 10 deg, 2 x 0
+  EXPECT_NE(md.find("| truth | 100.0 |"), std::string::npos) << md;         // 10 ms a frame
+
+  std::ifstream in(out / "metrics.json");
+  const auto json = nlohmann::json::parse(in);
+  ASSERT_EQ(json["methods"].size(), 2u);
+  EXPECT_EQ(json["methods"][1]["name"], "perturbed");
+  EXPECT_EQ(json["iou_thresholds"].size(), 9u);
+  const auto& pr = json["methods"][1]["groups"]["all"]["precision_recall"];
+  ASSERT_EQ(pr.size(), 9u);
+  EXPECT_DOUBLE_EQ(pr[4]["iou"].get<double>(), 0.5);
+  EXPECT_EQ(pr[4]["tp"], 7);
+  EXPECT_EQ(pr[4]["fp"], 1);
+  EXPECT_EQ(pr[4]["fn"], 1);
+  EXPECT_EQ(pr[6]["tp"], 3);  // IoU 0.7: the shifted boxes (0.6) no longer count
+
+  for (const char* f : {"precision_iou.png", "recall_iou.png", "cle_cdf.png", "cle_altitude.png",
+                        "recall_altitude.png", "pde_cdf.png"}) {
+    auto image = OIIO::ImageInput::open((out / f).string());
+    ASSERT_TRUE(image) << f << ": " << OIIO::geterror();
+    const OIIO::ImageSpec& spec = image->spec();
+    EXPECT_EQ(spec.width, 900) << f;
+    EXPECT_EQ(spec.height, 560) << f;
+    ASSERT_EQ(spec.nchannels, 3) << f;
+    std::vector<uint8_t> pixels(size_t(spec.width) * spec.height * 3);
+    ASSERT_TRUE(image->read_image(0, 0, 0, 3, OIIO::TypeDesc::UINT8, pixels.data())) << f;
+    // Axes, labels and two series: a plot, not a blank page.
+    size_t inked = 0;
+    for (size_t i = 0; i < pixels.size(); i += 3) inked += (pixels[i] < 200 || pixels[i + 1] < 200 || pixels[i + 2] < 200);
+    EXPECT_GT(inked, 2000u) << f;
+  }
 }
 
 }  // namespace

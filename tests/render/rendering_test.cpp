@@ -8,6 +8,7 @@
 #include <OpenImageIO/imageio.h>
 #include <gtest/gtest.h>
 
+#include "render/ground_truth.h"
 #include "render/ray_scene.h"
 #include "tests/render/image_measure.h"
 #include "tests/test_files.h"
@@ -216,9 +217,30 @@ TEST(Rendering, HeightFieldReliefShowsAndKeepsTheMarkerPadFlat) {
   EXPECT_GT(spread, 0.5);
   const FrameRenderer renderer(ray_scene);
   const LinearImage relief = renderer.render(0);
+  const annotations::FrameRecord truth = compute_ground_truth(ray_scene, renderer, 0, "relief");
   scene.ground.shape = GroundShape::kPlane;
   const LinearImage flat = render_still(scene);
-  EXPECT_NE(relief.rgb, flat.rgb);  // slopes shade differently
+  ASSERT_TRUE(truth.bbox_px);
+  const auto& box = *truth.bbox_px;
+  // Mean |relief - flat| / mean flat, over the marker's box or away from it
+  // (outside a margin of 30 px around the box).
+  auto difference = [&](bool on_marker) {
+    double diff = 0, level = 0;
+    for (int y = 0; y < flat.height; ++y)
+      for (int x = 0; x < flat.width; ++x) {
+        const bool inside = x >= box[0] && x <= box[2] && y >= box[1] && y <= box[3];
+        const bool far = x < box[0] - 30 || x > box[2] + 30 || y < box[1] - 30 || y > box[3] + 30;
+        if (on_marker ? !inside : !far) continue;
+        diff += std::abs(relief.luma(x, y) - flat.luma(x, y));
+        level += flat.luma(x, y);
+      }
+    return diff / level;
+  };
+  // Slopes face the sun at other angles, and hills shade their lee sides.
+  // Measured 2026-12-15: 0.053 away from the marker, 0.0000 on it.
+  EXPECT_GT(difference(false), 0.03);
+  // The pad under the marker is flat: the sheet renders as on a plane.
+  EXPECT_LT(difference(true), 1e-3);
 }
 
 }  // namespace

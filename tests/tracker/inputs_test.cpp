@@ -96,5 +96,30 @@ TEST(TrackerInputs, ModelsThatAreMissingCorruptOrNotLightDenseYolo) {
   EXPECT_NE(e.find("cut.onnx"), std::string::npos) << e;
 }
 
+// tests/tracker/models/tiny-lightdenseyolo.onnx: a lightDenseYOLO of 2,000
+// weights (ldy train --growth 2 ... --max-steps 1, ldy export). It loads and
+// runs. Two bytes of it changed, as fuzz/model_fuzzer.cpp found, make OpenCV
+// 4.6's ONNX importer dereference a null pointer: that is an error naming
+// the file, not a crash of ldy.
+TEST(TrackerInputs, AModelThatCrashesOpenCvsImporterIsAnErrorNotACrash) {
+  const fs::path tiny = fs::path(LDY_SOURCE_DIR) / "tests/tracker/models/tiny-lightdenseyolo.onnx";
+  Detector good(tiny.string());
+  EXPECT_EQ(good.spec().growth, 2);
+  const cv::Mat output = good.forward(cv::Mat(std::vector<int>{1, 3, 96, 96}, CV_32F, cv::Scalar(0.5)));
+  EXPECT_EQ(output.size[1], good.spec().output_channels());
+
+  std::string bytes = ldy::testing::slurp(tiny);
+  ASSERT_EQ(bytes.size(), 30705u);
+  ASSERT_EQ(bytes[5554], 'n');
+  ASSERT_EQ(bytes[24617], '=');
+  bytes[5554] = 'l';
+  bytes[24617] = '>';
+  const fs::path broken = ldy::testing::fresh_path("importer-crash.onnx");
+  std::ofstream(broken, std::ios::binary) << bytes;
+  const std::string e = error_of([&] { Detector d(broken.string()); });
+  EXPECT_NE(e.find(broken.string() + ": corrupt model: OpenCV DNN crashes loading or running it"), std::string::npos)
+      << e;
+}
+
 }  // namespace
 }  // namespace ldy::tracker

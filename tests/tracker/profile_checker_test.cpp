@@ -79,11 +79,19 @@ INSTANTIATE_TEST_SUITE_P(MarkerYaws, ProfileCheckerAngles,
                          ::testing::Values(0.0, 37.0, 80.0, 125.0, 170.0, 212.0, 260.0, 301.0, 345.0));
 
 TEST(ProfileChecker, PlainGroundHasNoMarker) {
-  cv::Mat gray(400, 400, CV_8U, cv::Scalar(90));
-  cv::randn(gray, 90, 6);
-  const ProfileResult v2 = profile_checker_v2(gray, {100, 100, 300, 300});
-  EXPECT_FALSE(v2.found && v2.direction_deg);
-  EXPECT_FALSE(profile_checker_v1(gray, {100, 100, 300, 300}).found);
+  // Gaussian noise of three strengths, each from its own seed; neither
+  // version may report a marker (a centre, with or without a direction).
+  for (const double sigma : {3.0, 6.0, 12.0})
+    for (const uint64_t seed : {1u, 2u, 3u}) {
+      cv::Mat gray(400, 400, CV_8U);
+      cv::RNG rng(seed);
+      rng.fill(gray, cv::RNG::NORMAL, 90, sigma);
+      const ProfileResult v2 = profile_checker_v2(gray, {100, 100, 300, 300});
+      EXPECT_FALSE(v2.found) << "sigma " << sigma << " seed " << seed << ": centre " << v2.center_px[0] << ", "
+                             << v2.center_px[1];
+      EXPECT_FALSE(v2.direction_deg) << "sigma " << sigma << " seed " << seed;
+      EXPECT_FALSE(profile_checker_v1(gray, {100, 100, 300, 300}).found) << "sigma " << sigma << " seed " << seed;
+    }
 }
 
 TEST(ProfileChecker, CircularProfileFindsTheDarkArc) {

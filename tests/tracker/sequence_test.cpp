@@ -126,10 +126,10 @@ INSTANTIATE_TEST_SUITE_P(
     //   afternoon  recall 1.000, CLE mean 0.02 px, direction median 0.42 deg, known 100 %
     //   evening    recall 1.000, CLE mean 0.03 px, direction median 0.34 deg, known 100 %
     //   wind       recall 1.000, CLE mean 0.41 px, direction median 0.12 deg, known 100 %
-    ::testing::Values(Expectation{"far", 0.95, 0.3, 1.0, 0.95, 5}, Expectation{"far70", 0.95, 0.5, 3.0, 0.9, 5},
-                      Expectation{"close", 0.95, 0.3, 1.0, 0.95},
-                      Expectation{"morning", 0.95, 0.3, 1.0, 0.95}, Expectation{"afternoon", 0.95, 0.3, 1.0, 0.95},
-                      Expectation{"evening", 0.95, 0.3, 1.0, 0.95}, Expectation{"wind", 0.95, 1.0, 1.0, 0.95}),
+    ::testing::Values(Expectation{"far", 0.95, 0.15, 1.0, 0.95, 5}, Expectation{"far70", 0.95, 0.35, 3.0, 0.9, 5},
+                      Expectation{"close", 0.95, 0.1, 0.2, 0.95},
+                      Expectation{"morning", 0.95, 0.1, 0.75, 0.95}, Expectation{"afternoon", 0.95, 0.1, 0.75, 0.95},
+                      Expectation{"evening", 0.95, 0.1, 0.75, 0.95}, Expectation{"wind", 0.95, 0.6, 0.3, 0.95}),
     [](const ::testing::TestParamInfo<Expectation>& info) { return std::string(info.param.sequence); });
 
 TEST(TrackedSequence, TheDecoyNeverCapturesTheTrack) {

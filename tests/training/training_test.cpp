@@ -113,7 +113,12 @@ TEST(Training, BadInputsGiveClearErrors) {
   }
   o.resume = true;
   o.images = 16;
-  EXPECT_THROW(run_train(o), std::runtime_error);
+  try {
+    run_train(o);
+    FAIL() << "no error when resuming from a truncated checkpoint";
+  } catch (const std::runtime_error& e) {
+    EXPECT_NE(std::string(e.what()).find("checkpoint.pt"), std::string::npos) << e.what();
+  }
 
   // A dataset whose only class is not 'marker'.
   const fs::path other = ldy::testing::fresh_dir("other_class");
@@ -215,7 +220,12 @@ TEST(Sampler, HardNegativesAreProposalsOffTheMarker) {
   EXPECT_GT(hard, 0);
   SamplerOptions too_much;
   too_much.native_share = 0.5;  // 0.25 + 0.55 + 0.5 > 1
-  EXPECT_THROW(too_much.check(), std::invalid_argument);
+  try {
+    too_much.check();
+    FAIL() << "no error for window shares that add up to more than 1";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("shares must not sum above 1"), std::string::npos) << e.what();
+  }
 }
 
 // A fine-tuning run starts from another run's weights and network.
