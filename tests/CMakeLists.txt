@@ -73,3 +73,9 @@ add_test(NAME cluster.k8s_manifest
          COMMAND ${LDY_SYSTEM_PYTHON3} ${CMAKE_CURRENT_SOURCE_DIR}/cluster/k8s_manifest_check.py
                  ${PROJECT_SOURCE_DIR} --self-test)
 set_tests_properties(cluster.k8s_manifest PROPERTIES SKIP_RETURN_CODE 77)
+
+# `ldy generate` killed with SIGKILL at 10 moments and resumed: each result
+# equals an uninterrupted run byte for byte.
+add_test(NAME tools.kill_resume
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/tools/kill_resume_test.sh $<TARGET_FILE:ldy> ${PROJECT_SOURCE_DIR})
+set_tests_properties(tools.kill_resume PROPERTIES TIMEOUT 600)

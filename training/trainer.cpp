@@ -10,6 +10,7 @@
 #include <filesystem>
 #include <fstream>
 #include <mutex>
+#include <sstream>
 #include <thread>
 
 #include <nlohmann/json.hpp>
@@ -234,17 +235,21 @@ std::vector<ValidationImage> validation_set(const std::vector<LabeledImage>& spl
 }
 
 // ---- Checkpoints: model and optimizer in one archive, written atomically.
+// The archive is built in memory and written by the checked atomic write:
+// libtorch's own file writer throws from a destructor on a full disk, which
+// ended `ldy train` in std::terminate with the temporary file left behind.
 void save_checkpoint(const std::string& path, LightDenseYolo& model, torch::optim::SGD& optimizer, int64_t step) {
-  annotations::write_atomically(path, [&](const std::string& tmp) {
-    torch::serialize::OutputArchive archive;
-    torch::serialize::OutputArchive model_archive, optimizer_archive;
-    model->save(model_archive);
-    optimizer.save(optimizer_archive);
-    archive.write("model", model_archive);
-    archive.write("optimizer", optimizer_archive);
-    archive.write("step", torch::tensor(step));
-    archive.save_to(tmp);
-  });
+  torch::serialize::OutputArchive archive;
+  torch::serialize::OutputArchive model_archive, optimizer_archive;
+  model->save(model_archive);
+  optimizer.save(optimizer_archive);
+  archive.write("model", model_archive);
+  archive.write("optimizer", optimizer_archive);
+  archive.write("step", torch::tensor(step));
+  std::ostringstream bytes;
+  archive.save_to(bytes);
+  const std::string data = bytes.str();
+  annotations::write_bytes_atomically(path, data.data(), data.size());
 }
 
 int64_t load_checkpoint(const std::string& path, LightDenseYolo& model, torch::optim::SGD* optimizer) {
@@ -393,7 +398,18 @@ TrainResult run_train(const TrainOptions& options_in) {
     options.network = spec;
   }
   json state;
-  if (options.resume) {
+  // --resume of a run that never saved its state (stopped before its first
+  // checkpoint: a full disk, a kill) starts it from step 0.
+  bool resume = options.resume;
+  if (resume && !fs::exists(state_path)) {
+    if (fs::exists(checkpoint_path))
+      throw std::runtime_error(state_path + ": missing beside " + checkpoint_path + "; cannot resume");
+    if (!options.quiet) std::printf("ldy train: %s holds no saved state: starting the run\n", options.out_dir.c_str());
+    std::error_code ec;
+    fs::remove(log_path, ec);
+    resume = false;
+  }
+  if (resume) {
     state = read_json_file(state_path);
     if (!state.contains("identity") || !state.contains("network") || !state.contains("step"))
       throw std::runtime_error(state_path + ": missing field 'identity', 'network' or 'step'");
@@ -409,7 +425,7 @@ TrainResult run_train(const TrainOptions& options_in) {
     }
     options.network = spec_from_json(state["network"], state_path);
   } else {
-    if (fs::exists(out) && !fs::is_empty(out))
+    if (!options.resume && fs::exists(out) && !fs::is_empty(out))
       throw std::runtime_error(options.out_dir + ": run folder is not empty (use --resume to continue it)");
     fs::create_directories(out);
     if (!options.init_from.empty()) {
@@ -442,7 +458,7 @@ TrainResult run_train(const TrainOptions& options_in) {
       std::printf("ldy train: weights of %s at its step %lld\n", options.init_from.c_str(),
                   static_cast<long long>(from_step));
   }
-  if (options.resume && step > 0) {
+  if (resume && step > 0) {
     const int64_t saved = load_checkpoint(checkpoint_path, model, &optimizer);
     if (saved != step)
       throw std::runtime_error(checkpoint_path + ": holds step " + std::to_string(saved) + " but " + state_path +
@@ -484,6 +500,8 @@ TrainResult run_train(const TrainOptions& options_in) {
   auto append_log = [&](const json& line) {
     std::ofstream log(log_path, std::ios::app);
     log << line.dump() << "\n";
+    log.flush();
+    if (!log) throw std::runtime_error(log_path + ": cannot append the epoch's line (disk full?)");
   };
 
   double epoch_loss = 0.0;

@@ -1,5 +1,9 @@
 // A small-width lightDenseYOLO trained for a couple of minutes on a small
 // generated set: the loss falls and the marker is found on held-out frames.
+#include <sys/resource.h>
+
+#include <csignal>
+
 #include <gtest/gtest.h>
 
 #include <filesystem>
@@ -155,6 +159,55 @@ TEST(Training, BadInputsGiveClearErrors) {
 
 // The tracker's crops: square, max(96, 3 x marker) px give or take a fifth,
 // the marker inside and labelled.
+// A file size limit (a full disk): `ldy train` used to end in std::terminate
+// (libtorch's writer throws from a destructor) with a temporary file left.
+// Now: an error naming the checkpoint, nothing half-written, and --resume
+// completes once there is room; the same for the export.
+TEST(Training, AFullDiskIsAnErrorAndResumeCompletesAfterwards) {
+  TrainOptions o = small_run(ldy::testing::fresh_path("full_disk").string());
+  o.images = 16;
+  o.epoch_images = 8;
+  struct rlimit original {};
+  ASSERT_EQ(getrlimit(RLIMIT_FSIZE, &original), 0);
+  const auto old_handler = std::signal(SIGXFSZ, SIG_IGN);
+  auto limit = [&](rlim_t bytes) {
+    struct rlimit l = original;
+    l.rlim_cur = bytes;
+    ASSERT_EQ(setrlimit(RLIMIT_FSIZE, &l), 0);
+  };
+  limit(20 * 1024);
+  std::string error;
+  try {
+    run_train(o);
+  } catch (const std::runtime_error& e) {
+    error = e.what();
+  }
+  ASSERT_EQ(setrlimit(RLIMIT_FSIZE, &original), 0);
+  EXPECT_NE(error.find("checkpoint.pt: write failed after"), std::string::npos) << error;
+  EXPECT_NE(error.find("File too large"), std::string::npos) << error;
+  for (const auto& entry : fs::directory_iterator(o.out_dir))
+    EXPECT_EQ(entry.path().filename().string().find(".tmp"), std::string::npos) << entry.path();
+  EXPECT_FALSE(fs::exists(fs::path(o.out_dir) / "checkpoint.pt"));
+
+  o.resume = true;
+  const TrainResult resumed = run_train(o);
+  EXPECT_TRUE(resumed.finished);
+  const std::string onnx = (fs::path(o.out_dir) / "m.onnx").string();
+  limit(10 * 1024);
+  error.clear();
+  try {
+    run_export({o.out_dir, onnx});
+  } catch (const std::runtime_error& e) {
+    error = e.what();
+  }
+  ASSERT_EQ(setrlimit(RLIMIT_FSIZE, &original), 0);
+  std::signal(SIGXFSZ, old_handler);
+  EXPECT_NE(error.find("m.onnx: write failed after"), std::string::npos) << error;
+  EXPECT_FALSE(fs::exists(onnx));
+  run_export({o.out_dir, onnx});
+  EXPECT_TRUE(fs::exists(onnx));
+}
+
 TEST(Sampler, NativeWindowsAreTheTrackersCrops) {
   const auto images = load_voc_split(small_dataset(), "train");
   SamplerOptions options;
