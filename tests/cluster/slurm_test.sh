@@ -107,9 +107,10 @@ wait_done() {  # JOB TIMEOUT_S: until it left PENDING/RUNNING, its final state o
   done
 }
 
-# The run: 4 sequences of the default scene at 12 frames each.
+# The run: 4 sequences of the default scene at 12 frames each (more with
+# LDY_SLURM_TEST_SEQUENCES and LDY_SLURM_TEST_FRAMES, for timing).
 scene=$src/scenes/default.yaml
-run_args=(--sequences 4 --frames 12)
+run_args=(--sequences "${LDY_SLURM_TEST_SEQUENCES:-4}" --frames "${LDY_SLURM_TEST_FRAMES:-12}")
 cd "$t"
 start=$(date +%s%3N)
 "$ldy" generate --scene "$scene" --seed 17 --out "$t/single" --threads "$(nproc)" --quiet "${run_args[@]}"
