@@ -32,6 +32,14 @@ double value_noise(double x, double y, uint32_t seed) {
   return (a + (b - a) * u) + ((c + (d - c) * u) - (a + (b - a) * u)) * v;
 }
 
+// The scenes and the device, once.
+void release_embree(RTCDevice& device, RTCScene& scene, RTCScene& shadow_scene) {
+  if (shadow_scene) rtcReleaseScene(shadow_scene);
+  if (scene) rtcReleaseScene(scene);
+  if (device) rtcReleaseDevice(device);
+  shadow_scene = nullptr, scene = nullptr, device = nullptr;
+}
+
 }  // namespace
 
 RayScene::RayScene(const SceneDescription& description)
@@ -41,43 +49,44 @@ RayScene::RayScene(const SceneDescription& description)
   // BVH builders are deterministic, which tests/render checks across --threads.
   device_ = rtcNewDevice("set_affinity=0");
   if (!device_) throw std::runtime_error("Embree: cannot create a device");
-  rtcSetDeviceErrorFunction(device_, embree_error, &embree_error_);
-  scene_ = rtcNewScene(device_);
-  rtcSetSceneBuildQuality(scene_, RTC_BUILD_QUALITY_HIGH);
-  shadow_scene_ = rtcNewScene(device_);
-  rtcSetSceneBuildQuality(shadow_scene_, RTC_BUILD_QUALITY_HIGH);
-  terrain_seed_ = philox_u32(description.seed, RandomStream::kHeightField, 0, 0, 0);
+  // A constructor that throws runs no destructor: a bad ground image (or an
+  // Embree error) must release the device and scenes here (the sanitizer
+  // suite found the leak).
+  try {
+    rtcSetDeviceErrorFunction(device_, embree_error, &embree_error_);
+    scene_ = rtcNewScene(device_);
+    rtcSetSceneBuildQuality(scene_, RTC_BUILD_QUALITY_HIGH);
+    shadow_scene_ = rtcNewScene(device_);
+    rtcSetSceneBuildQuality(shadow_scene_, RTC_BUILD_QUALITY_HIGH);
+    terrain_seed_ = philox_u32(description.seed, RandomStream::kHeightField, 0, 0, 0);
 
-  ground_texture_ = make_ground_texture(description.ground.texture, description.seed);
-  if (description.ground.shape == GroundShape::kPlane)
-    add_plane_ground();
-  else
-    add_height_field_ground();
-  if (description.marker.enabled) add_marker();
-  if (!description.boxes.empty()) add_boxes();
-  if (!description.decals.empty()) add_decals();
-  rtcCommitScene(scene_);
-  rtcCommitScene(shadow_scene_);
-  if (shadow_casters_ > 0) {
-    RTCBounds bounds;
-    rtcGetSceneBounds(shadow_scene_, &bounds);
-    const Eigen::Vector3f lo(bounds.lower_x, bounds.lower_y, bounds.lower_z);
-    const Eigen::Vector3f hi(bounds.upper_x, bounds.upper_y, bounds.upper_z);
-    const Eigen::Vector3f margin = (1e-3f * (hi - lo)).cwiseMax(1e-3f);
-    shadow_casters_box_ = Eigen::AlignedBox3f(lo - margin, hi + margin);
-  }
-  if (!embree_error_.empty()) {
-    rtcReleaseScene(shadow_scene_);
-    rtcReleaseScene(scene_);
-    rtcReleaseDevice(device_);
-    throw std::runtime_error(embree_error_);
+    ground_texture_ = make_ground_texture(description.ground.texture, description.seed);
+    if (description.ground.shape == GroundShape::kPlane)
+      add_plane_ground();
+    else
+      add_height_field_ground();
+    if (description.marker.enabled) add_marker();
+    if (!description.boxes.empty()) add_boxes();
+    if (!description.decals.empty()) add_decals();
+    rtcCommitScene(scene_);
+    rtcCommitScene(shadow_scene_);
+    if (shadow_casters_ > 0) {
+      RTCBounds bounds;
+      rtcGetSceneBounds(shadow_scene_, &bounds);
+      const Eigen::Vector3f lo(bounds.lower_x, bounds.lower_y, bounds.lower_z);
+      const Eigen::Vector3f hi(bounds.upper_x, bounds.upper_y, bounds.upper_z);
+      const Eigen::Vector3f margin = (1e-3f * (hi - lo)).cwiseMax(1e-3f);
+      shadow_casters_box_ = Eigen::AlignedBox3f(lo - margin, hi + margin);
+    }
+    if (!embree_error_.empty()) throw std::runtime_error(embree_error_);
+  } catch (...) {
+    release_embree(device_, scene_, shadow_scene_);
+    throw;
   }
 }
 
 RayScene::~RayScene() {
-  if (shadow_scene_) rtcReleaseScene(shadow_scene_);
-  if (scene_) rtcReleaseScene(scene_);
-  if (device_) rtcReleaseDevice(device_);
+  release_embree(device_, scene_, shadow_scene_);
 }
 
 unsigned RayScene::attach_quads(const std::vector<float>& xyz, const std::vector<unsigned>& quads,

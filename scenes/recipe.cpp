@@ -28,6 +28,14 @@ YAML::Node load(const std::string& path) {
   }
 }
 
+// A mapping key as text; a key that is itself a list or a mapping (YAML's
+// "? " form; found by fuzz/recipe_fuzzer.cpp, it threw yaml-cpp's "bad
+// conversion" without the file) is an error at its line.
+std::string key_text(const std::string& file, const YAML::Node& key, const std::string& where) {
+  if (!key.IsScalar()) fail(file, key, where, "expected a plain key, not a list or a mapping");
+  return key.Scalar();
+}
+
 }  // namespace
 
 bool is_recipe_file(const std::string& path) {
@@ -38,8 +46,10 @@ bool is_recipe_file(const std::string& path) {
 std::vector<RecipeEntry> load_recipe(const std::string& path) {
   const YAML::Node root = load(path);
   if (!root.IsMap() || !root["recipe"]) fail(path, root, "recipe", "missing");
-  for (const auto& kv : root)
-    if (kv.first.as<std::string>() != "recipe") fail(path, kv.first, kv.first.as<std::string>(), "unknown key");
+  for (const auto& kv : root) {
+    const std::string k = key_text(path, kv.first, "recipe file");
+    if (k != "recipe") fail(path, kv.first, k, "unknown key");
+  }
   const YAML::Node list = root["recipe"];
   if (!list.IsSequence() || list.size() == 0) fail(path, list, "recipe", "expected a non-empty list");
   std::vector<RecipeEntry> entries;
@@ -49,14 +59,15 @@ std::vector<RecipeEntry> load_recipe(const std::string& path) {
     if (!item.IsMap()) fail(path, item, key, "expected {scene, sequences, images}");
     RecipeEntry e;
     for (const auto& kv : item) {
-      const std::string k = kv.first.as<std::string>();
+      const std::string k = key_text(path, kv.first, key);
       int value = 0;
       if (k == "scene") {
         if (!kv.second.IsScalar()) fail(path, kv.second, key + ".scene", "expected a file name");
         const std::filesystem::path p(kv.second.as<std::string>());
         e.scene_path = p.is_absolute() ? p.string()
                                        : (std::filesystem::path(path).parent_path() / p).lexically_normal().string();
-        if (!std::filesystem::is_regular_file(e.scene_path))
+        std::error_code ec;
+        if (!std::filesystem::is_regular_file(e.scene_path, ec))
           fail(path, kv.second, key + ".scene", "no such file: " + e.scene_path);
       } else if (k == "sequences" || k == "images") {
         if (!kv.second.IsScalar() || !YAML::convert<int>::decode(kv.second, value) || value < 1)

@@ -11,7 +11,8 @@
 # error message that does not name the file stops that harness and leaves
 # the input in build-fuzz/findings/<harness>/. Prints each harness's
 # executions, and the total; exits 1 if any harness found something.
-# Environment: JOBS (default: the number of cores), CXX_FUZZ (clang++-14).
+# Environment: JOBS (default: the number of cores), CXX_FUZZ (clang++-14),
+# FUZZ_SEED (libFuzzer's -seed; default: a new one each run; .ci/run fixes it).
 set -euo pipefail
 cd "$(dirname "$0")/.."
 seconds=${1:-60}
@@ -55,7 +56,8 @@ run_one() {
   # -rss_limit_mb: a parser must not need more than 2 GB for any input.
   ASAN_OPTIONS=detect_leaks=1:allocator_may_return_null=0 UBSAN_OPTIONS=print_stacktrace=1 \
     "build-fuzz/fuzz/${h}_fuzzer" "$work" "${seeds[@]}" -max_total_time="$seconds" -timeout=10 \
-    -rss_limit_mb=2048 -max_len=65536 -print_final_stats=1 -artifact_prefix="$findings/" >"$log" 2>&1
+    -rss_limit_mb=2048 -max_len=65536 -print_final_stats=1 -artifact_prefix="$findings/" \
+    ${FUZZ_SEED:+-seed="$FUZZ_SEED"} >"$log" 2>&1
 }
 
 for h in "${harnesses[@]}"; do

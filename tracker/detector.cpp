@@ -82,7 +82,7 @@ void probe_in_child_process(const std::string& path) {
     throw std::runtime_error(path + ": corrupt model: OpenCV DNN crashes loading or running it (signal " +
                              std::to_string(WTERMSIG(status)) + ", " + strsignal(WTERMSIG(status)) + ")");
   if (WIFEXITED(status) && WEXITSTATUS(status) != 0)  // a sanitizer's report ends the child with an exit code
-    throw std::runtime_error(path + ": corrupt model: OpenCV DNN fails loading or running it (exit code " +
+    throw std::runtime_error(path + ": corrupt model: OpenCV DNN crashes loading or running it (exit code " +
                              std::to_string(WEXITSTATUS(status)) + ")");
   probed.insert(key);
 }

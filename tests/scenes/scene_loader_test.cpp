@@ -218,6 +218,23 @@ TEST(Recipe, BadRecipesNameTheLine) {
   }
 }
 
+// Found by fuzz/recipe_fuzzer.cpp: a key that is itself a list or a mapping
+// threw yaml-cpp's bare "bad conversion", naming no file.
+TEST(Recipe, AKeyThatIsNotPlainTextNamesTheFileAndLine) {
+  const std::string path = ldy::testing::fresh_path("complex_key_recipe.yaml").string();
+  for (const char* text : {"recipe:\n? - {scene: a}\n: 3\n", "recipe:\n  - {? [scene]: default.yaml, images: 3}\n"}) {
+    std::ofstream(path, std::ios::trunc) << text;
+    try {
+      load_recipe(path);
+      ADD_FAILURE() << "no error for " << text;
+    } catch (const SceneError& e) {
+      EXPECT_NE(std::string(e.what()).find(path + ":"), std::string::npos) << e.what();
+      EXPECT_NE(std::string(e.what()).find("expected a plain key, not a list or a mapping"), std::string::npos)
+          << e.what();
+    }
+  }
+}
+
 TEST(SceneLoader, PaperPresetsMatchTableFive) {
   const std::string dir = std::string(LDY_SOURCE_DIR) + "/scenes/";
   const auto far = load_scene_file(dir + "afternoon-far.yaml").description;

@@ -132,6 +132,9 @@ TEST(RenderCommand, UnwritableFolderIsAClearErrorAndLeavesNothing) {
 TEST(RenderCommand, RunningOutOfMemoryNamesTheFrameSizeAndLeavesNothing) {
   // 8192 x 8192 under a 1.2 GB address-space limit used to end in a bare
   // "std::bad_alloc".
+#if defined(__SANITIZE_ADDRESS__)
+  GTEST_SKIP() << "ulimit -v leaves no room for AddressSanitizer's shadow memory; the normal build runs this test";
+#endif
   const std::string scene = write_scene("huge_frames", "camera: {width: 8192, height: 8192}\n");
   const fs::path out = fresh("huge_frames_out");
   const testing::ProcessResult r = testing::run_command("(ulimit -v 1200000; " + std::string(LDY_BINARY) +
