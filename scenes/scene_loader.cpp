@@ -170,7 +170,11 @@ class Section {
     if (!node_ || !node_.IsMap()) return;
     std::set<std::string> seen;
     for (const auto& kv : node_) {
-      const std::string key = kv.first.as<std::string>();
+      // A key that is itself a list or a mapping (YAML's "? " form) threw
+      // yaml-cpp's bare "bad conversion" (the recipe fuzzer found it there;
+      // scene files read keys the same way).
+      if (!kv.first.IsScalar()) fail(kv.first, key_path("?"), "expected a plain key, not a list or a mapping");
+      const std::string key = kv.first.Scalar();
       if (!seen.insert(key).second) fail(kv.first, key_path(key), "appears twice in this mapping");
       if (!used_.count(key)) fail(kv.first, key_path(key), "unknown key");
     }
@@ -226,7 +230,8 @@ class Section {
     if (!n.IsMap()) return scalar_number(n, field);
     if (n.size() != 1) fail(n, field, "a distribution has exactly one of uniform, normal, choice");
     const auto kv = *n.begin();
-    const std::string kind = kv.first.as<std::string>();
+    if (!kv.first.IsScalar()) fail(kv.first, field, "expected uniform, normal or choice as the key");
+    const std::string kind = kv.first.Scalar();
     const YAML::Node args = kv.second;
     const auto u = uniforms(field);
     if (kind == "choice") {

@@ -23,6 +23,7 @@ all=(scene recipe ground_truth predictions voc reader_rules onnx_metadata model 
 harnesses=("$@")
 if [ $# -eq 0 ]; then harnesses=("${all[@]}"); fi
 
+bash scripts/install-deps.sh --fuzz >/dev/null
 mkdir -p build-fuzz
 cmake -S . -B build-fuzz -DCMAKE_CXX_COMPILER="${CXX_FUZZ:-clang++-14}" -DLDY_BUILD_FUZZERS=ON \
   -DLDY_BUILD_TESTS=OFF -DLDY_BUILD_BENCHMARKS=OFF -DCMAKE_BUILD_TYPE=RelWithDebInfo >build-fuzz/build.log 2>&1 ||

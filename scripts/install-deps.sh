@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
 # Installs the Debian 12 packages ldy needs, only those that are missing.
-# --cluster adds those of the cluster tests (below).
+# --cluster adds those of the cluster tests (below), --fuzz those of
+# scripts/fuzz.sh.
 # Idempotent: a second run installs nothing and does not touch apt's lists.
 set -euo pipefail
 
@@ -26,7 +27,8 @@ packages=(
 for arg in "$@"; do
   case $arg in
     --cluster) packages+=(slurmctld slurmd slurm-client munge python3-kubernetes) ;;
-    *) echo "usage: $0 [--cluster]" >&2; exit 2 ;;
+    --fuzz) packages+=(clang-14 libclang-rt-14-dev) ;;  # scripts/fuzz.sh: clang's libFuzzer and sanitizers
+    *) echo "usage: $0 [--cluster] [--fuzz]" >&2; exit 2 ;;
   esac
 done
 # onnxruntime, the ONNX reader the tests check the exported model with, is no

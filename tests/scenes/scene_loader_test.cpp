@@ -129,6 +129,9 @@ INSTANTIATE_TEST_SUITE_P(
         BadInput{"boxes:\n  - {x_m: 1, colour: red}\n", "test.yaml:2:", "boxes[0].colour"},
         BadInput{"render:\n  tile_size_px: 30\n", "test.yaml:2:", "render.tile_size_px"},
         BadInput{"camera: [1, 2]\n", "test.yaml:1:", "camera"},
+        // Keys that are lists or mappings threw yaml-cpp's bare "bad conversion".
+        BadInput{"camera:\n  ? [width]\n  : 3\n", "test.yaml:2:", "expected a plain key"},
+        BadInput{"marker:\n  yaw_deg: {? [uniform]: [0, 1]}\n", "test.yaml:2:", "marker.yaw_deg"},
         BadInput{"camera:\n  width: [1280\n", "test.yaml:", "YAML syntax error"},
         BadInput{"seed: -4\n", "test.yaml:1:", "seed"},
         BadInput{"camera:\n  distortion: {k1: 2}\n", "test.yaml:2:", "camera.distortion.k1"},
