@@ -36,8 +36,8 @@ cmake --build build-fuzz -j"$(nproc)" --target "${targets[@]}" >>build-fuzz/buil
 # The repository's own inputs join the committed seeds.
 seed_extra() {
   case $1 in
-    scene) ls scenes/*.yaml | grep -v -e training-mix -e training-far.yaml -e training-hard -e ddronec ;;
-    recipe) echo scenes/training-mix.yaml scenes/training-far.yaml scenes/ddronec-db2.yaml | tr ' ' '\n' ;;
+    scene) grep -L '^recipe:' scenes/*.yaml ;;   # a recipe is a file with a top-level `recipe` key
+    recipe) grep -l '^recipe:' scenes/*.yaml ;;
     onnx_metadata | model) ls tests/tracker/models/*.onnx ;;
   esac
 }
