@@ -26,11 +26,11 @@ namespace {
 
 class Defects {
  public:
-  void add(const std::string& where, const std::string& what) { list_.push_back({where, what}); }
-  std::vector<ReaderDefect> take() { return std::move(list_); }
+  void add(const std::string& where, const std::string& what) { list_.push_back({DefectKind::kReaderRule, where, what}); }
+  std::vector<Defect> take() { return std::move(list_); }
 
  private:
-  std::vector<ReaderDefect> list_;
+  std::vector<Defect> list_;
 };
 
 // torchvision 0.14 VOCDetection: root/VOCdevkit/VOC<year>/ holds this folder;
@@ -343,7 +343,7 @@ void check_yolo(const fs::path& dir, Defects& defects) {
 
 }  // namespace
 
-std::vector<ReaderDefect> check_for_reader(const std::string& dir, Reader reader) {
+std::vector<Defect> check_for_reader(const std::string& dir, Reader reader) {
   Defects defects;
   if (!fs::is_directory(dir)) {
     defects.add(dir, "not a folder");

@@ -6,18 +6,16 @@
 #include <string>
 #include <vector>
 
+#include "dataset/defect.h"
+
 namespace ldy::dataset {
 
 enum class Reader { kVoc, kCoco, kYolo };
 
-struct ReaderDefect {
-  std::string where;  // file, or file:line
-  std::string what;
-};
-
 // voc: a VOC dataset folder; coco: an `ldy convert --to coco` folder (or any
 // folder with annotations/instances_*.json and images/); yolo: a folder with
 // data.yaml and the list files it names.
-std::vector<ReaderDefect> check_for_reader(const std::string& dir, Reader reader);
+// Each defect is of kind kReaderRule.
+std::vector<Defect> check_for_reader(const std::string& dir, Reader reader);
 
 }  // namespace ldy::dataset

@@ -25,7 +25,7 @@ find_program(LDY_SYSTEM_PYTHON3 python3 PATHS /usr/bin NO_DEFAULT_PATH)
 if(NOT LDY_SYSTEM_PYTHON3)
   find_program(LDY_SYSTEM_PYTHON3 python3 REQUIRED)
 endif()
-ldy_test(test_dataset dataset/formats_test.cpp)
+ldy_test(test_dataset dataset/formats_test.cpp dataset/library_test.cpp)
 target_link_libraries(test_dataset PRIVATE ldy_dataset)
 target_compile_definitions(test_dataset PRIVATE LDY_SYSTEM_PYTHON3="${LDY_SYSTEM_PYTHON3}")
 ldy_test(test_render
@@ -40,10 +40,14 @@ ldy_test(test_render
 ldy_test(test_scenes scenes/scene_loader_test.cpp)
 ldy_test(test_tools tools/cli_test.cpp tools/render_command_test.cpp tools/dataset_command_test.cpp
          tools/stress_command_test.cpp tools/track_command_test.cpp tools/land_command_test.cpp)
-target_compile_definitions(test_tools PRIVATE LDY_BINARY="$<TARGET_FILE:ldy>")
+# ldy generate with an exact SIGKILL point, for the resume tests.
+add_executable(generate_until_killed tools/generate_until_killed.cpp)
+target_link_libraries(generate_until_killed PRIVATE ldy_dataset)
+target_compile_definitions(test_tools PRIVATE LDY_BINARY="$<TARGET_FILE:ldy>"
+                           LDY_GENERATE_UNTIL_KILLED="$<TARGET_FILE:generate_until_killed>")
 target_link_libraries(test_tools PRIVATE ${OpenCV_LIBS})
 target_include_directories(test_tools SYSTEM PRIVATE ${OpenCV_INCLUDE_DIRS})
-add_dependencies(test_tools ldy)
+add_dependencies(test_tools ldy generate_until_killed)
 
 # GCC 12 warns inside its own AVX-512 headers when Eigen's QR is inlined with -march=native.
 set_source_files_properties(render/image_measure.cpp PROPERTIES COMPILE_OPTIONS -Wno-maybe-uninitialized)

@@ -1,31 +1,23 @@
-// Datasets: `ldy generate`, `ldy merge`, `ldy validate`, `ldy convert`.
-// The layout and the conventions are in docs/datasets.md.
+// Datasets: `ldy generate`, `ldy merge`, `ldy validate`, `ldy convert`:
+// options in, a call to dataset/, messages and an exit code out. The layout
+// and the conventions are in docs/datasets.md.
 #pragma once
 
-#include <cstdint>
-#include <optional>
 #include <string>
 #include <vector>
 
+#include "dataset/generate.h"
+
 namespace ldy::tools {
 
-struct GenerateOptions {
-  std::string scene_path;            // a scene, or a recipe of scenes
-  std::optional<int> sequences;      // number of sequences (a recipe gives its own)
-  std::string out_dir;
-  std::optional<uint64_t> seed;      // base seed; each sequence's seed derives from it
-  std::optional<int> frames;         // at most this many frames per sequence, spread evenly
-  int shard_index = 0;               // --shard I/N
-  int shard_count = 1;
-  bool resume = false;
-  int threads = 0;
-  bool quiet = false;
+struct GenerateOptions : dataset::GenerateOptions {
+  bool quiet = false;  // no progress lines
 };
 
-// Each returns a process exit code and prints its errors.
+// Each returns a process exit code (0 done, 1 failed, 2 refused) and prints its errors.
 int run_generate(const GenerateOptions& options);
 int run_merge(const std::string& out_dir, const std::vector<std::string>& shard_dirs, bool quiet);
-// Checks any VOC-layout dataset; prints each defect and the counts; 0 if clean.
+// Checks any VOC-layout dataset; prints the counts and each defect; 0 if clean.
 int run_validate(const std::string& dir);
 // Exports a VOC dataset for YOLO readers (Ultralytics, Darknet) or COCO
 // readers into out_dir (docs/datasets.md); difficult objects are dropped from

@@ -4,7 +4,6 @@
 #include <cstdio>
 #include <filesystem>
 #include <memory>
-#include <new>
 #include <regex>
 #include <set>
 #include <vector>
@@ -14,17 +13,16 @@
 #include <opencv2/videoio.hpp>
 #include <spdlog/spdlog.h>
 #include <tbb/global_control.h>
-#include <tbb/task_arena.h>
+#include <tbb/info.h>
 
 #include "annotations/atomic_file.h"
 #include "annotations/frame_record.h"
-#include "render/ground_truth.h"
+#include "dataset/sequence_renderer.h"
 #include "render/image_io.h"
 #include "render/ray_scene.h"
 #include "render/renderer.h"
 #include "scenes/scene_loader.h"
 #include "tools/default_scene.h"
-#include "tools/frame_writer.h"
 #include "tools/limits.h"
 
 namespace ldy::tools {
@@ -41,16 +39,6 @@ bool folder_has_entries(const fs::path& dir) {
 }
 
 }  // namespace
-
-std::string rendering_error_text(const std::exception& e, int width, int height) {
-  if (!dynamic_cast<const std::bad_alloc*>(&e)) return e.what();
-  // About 16 bytes a pixel: one 8192 x 8192 frame peaked at 1.16 GB
-  // resident, a 1280 x 720 one at 151 MB (most of it the scene).
-  return "out of memory for frames of " + std::to_string(width) + " x " + std::to_string(height) +
-         " (camera.width x camera.height; rendering needs about " +
-         std::to_string(static_cast<long long>(width) * height * 16 / (1 << 20)) +
-         " MB a frame): use smaller frames, fewer --threads, or a machine with more memory";
-}
 
 int run_render(const RenderOptions& options) {
   scenes::LoadOptions load_options;
@@ -95,7 +83,6 @@ int run_render(const RenderOptions& options) {
 
   const int threads = options.threads > 0 ? options.threads : int(tbb::info::default_concurrency());
   tbb::global_control parallelism(tbb::global_control::max_allowed_parallelism, size_t(threads));
-  tbb::task_arena arena(threads);
 
   std::string video_tmp;  // removed on failure, like the output folder
   try {
@@ -108,8 +95,6 @@ int run_render(const RenderOptions& options) {
     const render::FrameRenderer renderer(ray_scene);
     std::vector<annotations::FrameRecord> records;
     records.reserve(frames.size());
-    PipelinedFrameWriter writer;
-    render::LinearImage image;  // reused frame to frame
     // The video goes to a temporary name and is renamed when complete.
     std::unique_ptr<cv::VideoWriter> video;
     if (!options.video_path.empty()) {
@@ -122,37 +107,35 @@ int run_render(const RenderOptions& options) {
     }
     const auto start = std::chrono::steady_clock::now();
     std::set<std::string> written;  // this run's frame files
-    for (size_t i = 0; i < frames.size(); ++i) {
-      const int frame = frames[i];
+    dataset::SequenceCallbacks callbacks;
+    callbacks.image_name = [&](int frame) {
       char name[64];
       std::snprintf(name, sizeof name, "frame_%05d%s", frame, render::image_extension(scene.output.format));
-      written.insert(name);
-      std::vector<uint8_t>& pixels = writer.buffer();
-      arena.execute([&] {
-        renderer.render(frame, image);
-        render::to_srgb8(image, pixels);
-      });
-      records.push_back(render::compute_ground_truth(ray_scene, renderer, frame, name));
-      // Encode and write this frame while the next one renders.
-      writer.wait();
-      const std::string path = (out / name).string();
-      const int width = image.width, height = image.height, quality = scene.output.jpeg_quality;
+      return std::string(name);
+    };
+    callbacks.prepare_write = [&](dataset::RenderedFrame& f) -> dataset::PipelinedFrameWriter::Write {
+      written.insert(f.record.image);
+      records.push_back(f.record);
+      const std::string path = (out / f.record.image).string();
+      const int width = f.width, height = f.height, quality = scene.output.jpeg_quality;
       cv::VideoWriter* video_writer = video.get();
-      writer.start([path, width, height, quality, video_writer](const std::vector<uint8_t>& rgb8) {
+      return [path, width, height, quality, video_writer](const std::vector<uint8_t>& rgb8) {
         render::write_image_rgb8(path, width, height, rgb8, quality);
         if (video_writer) {
           cv::Mat rgb(height, width, CV_8UC3, const_cast<uint8_t*>(rgb8.data())), bgr;
           cv::cvtColor(rgb, bgr, cv::COLOR_RGB2BGR);
           video_writer->write(bgr);
         }
-      });
+      };
+    };
+    callbacks.on_rendered = [&](size_t i) {
       if (!options.quiet && (i + 1 == frames.size() || (i + 1) % 30 == 0)) {
         const double elapsed =
             std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
         spdlog::info("rendered {}/{} frames, {:.1f} frames/s", i + 1, frames.size(), (i + 1) / elapsed);
       }
-    }
-    writer.wait();
+    };
+    dataset::render_frames(ray_scene, renderer, frames, threads, callbacks);
     annotations::write_records((out / "groundtruth.jsonl").string(), records);
     // --overwrite: frames of an earlier, longer run (or in the other format)
     // would sit beside this one's with no ground-truth line; ldy's own frame
@@ -167,7 +150,7 @@ int run_render(const RenderOptions& options) {
       fs::rename(video_tmp, options.video_path);
     }
   } catch (const std::exception& e) {
-    std::fprintf(stderr, "ldy render: %s\n", rendering_error_text(e, scene.camera.width, scene.camera.height).c_str());
+    std::fprintf(stderr, "ldy render: %s\n", dataset::rendering_error_text(e, scene.camera.width, scene.camera.height).c_str());
     std::error_code ignored;
     if (created) fs::remove_all(out, ignored);
     if (!video_tmp.empty()) fs::remove(video_tmp, ignored);

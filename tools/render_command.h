@@ -3,7 +3,6 @@
 #pragma once
 
 #include <cstdint>
-#include <exception>
 #include <optional>
 #include <string>
 
@@ -24,11 +23,6 @@ struct RenderOptions {
 
 // Returns a process exit code; on error prints it and leaves no output behind.
 int run_render(const RenderOptions& options);
-
-// The text of an error that stopped a rendering command. std::bad_alloc
-// says only its name, so it becomes "out of memory" with the frame size
-// (camera.width x camera.height) that needed the memory.
-std::string rendering_error_text(const std::exception& e, int width, int height);
 
 // The built-in default scene (scenes/default.yaml, compiled in).
 const char* builtin_default_scene();

@@ -47,13 +47,13 @@ std::vector<std::string> lines_of(const fs::path& p) {
   return out;
 }
 
-bool has_defect(const std::vector<ReaderDefect>& defects, const std::string& text) {
+bool has_defect(const std::vector<Defect>& defects, const std::string& text) {
   for (const auto& d : defects)
     if ((d.where + ": " + d.what).find(text) != std::string::npos) return true;
   return false;
 }
 
-std::string describe(const std::vector<ReaderDefect>& defects) {
+std::string describe(const std::vector<Defect>& defects) {
   std::string s;
   for (const auto& d : defects) s += d.where + ": " + d.what + "\n";
   return s;

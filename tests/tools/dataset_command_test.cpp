@@ -164,9 +164,8 @@ TEST(Generate, ResumesAfterAKillWithoutDuplicatesOrTruncatedFiles) {
   const fs::path reference = fresh("uninterrupted");
   ASSERT_EQ(run_generate(options(reference.string())), 0);
   const fs::path out = fresh("killed");
-  const std::string command = std::string("LDY_TEST_KILL_AFTER_FRAMES=7 ") + LDY_BINARY +
-                              " generate --quiet --scene " + tiny_scene() +
-                              " --sequences 6 --frames 3 --seed 5 --out " + out.string();
+  const std::string command =
+      std::string(LDY_GENERATE_UNTIL_KILLED) + " 7 " + tiny_scene() + " 6 3 5 " + out.string();
   const int status = std::system(command.c_str());
   ASSERT_NE(status, 0) << "the run should have been killed";
   EXPECT_FALSE(fs::exists(out / "manifest.json"));
@@ -193,9 +192,8 @@ TEST(Generate, ResumeComparesTheScenesContentNotItsPath) {
   const std::string scene = tiny_scene();
   const std::string original = slurp(scene);
   auto killed_run = [&](const fs::path& out) {
-    const std::string command = std::string("LDY_TEST_KILL_AFTER_FRAMES=7 ") + LDY_BINARY +
-                                " generate --quiet --scene " + scene + " --sequences 6 --frames 3 --seed 5 --out " +
-                                out.string();
+    const std::string command =
+        std::string(LDY_GENERATE_UNTIL_KILLED) + " 7 " + scene + " 6 3 5 " + out.string();
     ASSERT_NE(std::system(command.c_str()), 0) << "the run should have been killed";
   };
   // Edited between the kill and the resume (the width): refused, nothing added.

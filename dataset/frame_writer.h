@@ -8,7 +8,7 @@
 #include <future>
 #include <vector>
 
-namespace ldy::tools {
+namespace ldy::dataset {
 
 class PipelinedFrameWriter {
  public:
@@ -40,4 +40,4 @@ class PipelinedFrameWriter {
   std::future<void> pending_;
 };
 
-}  // namespace ldy::tools
+}  // namespace ldy::dataset
