@@ -111,7 +111,7 @@ void BM_Track(benchmark::State& state) {
   options.quiet = true;
   int frames = 0;
   for (auto _ : state) {
-    tracker::TrackSummary summary;
+    evaluation::TrackSummary summary;
     if (tools::run_track(options, &summary) != 0) state.SkipWithError("ldy track failed");
     frames = summary.frames;
   }

@@ -1,6 +1,5 @@
 #include "evaluation/metrics.h"
 
-#include "tracker/track_metrics.h"
 #include "tracker/yolo_decode.h"
 
 #include <algorithm>
@@ -25,6 +24,20 @@ nlohmann::json number_or_null(double v) { return std::isfinite(v) ? nlohmann::js
 const std::vector<double>& iou_thresholds() {
   static const std::vector<double> t = {0.1, 0.2, 0.3, 0.4, 0.5, 0.6, 0.7, 0.8, 0.9};
   return t;
+}
+
+size_t threshold_index(double iou) {
+  const auto& t = iou_thresholds();
+  for (size_t k = 0; k < t.size(); ++k)
+    if (std::abs(t[k] - iou) < 1e-9) return k;
+  throw std::invalid_argument("IoU " + std::to_string(iou) + " is not one of the thresholds 0.1, 0.2, ..., 0.9");
+}
+
+bool is_match(double iou, double threshold) { return iou >= threshold; }
+
+double wrapped_angle_difference_deg(double a, double b) {
+  double d = std::fmod(std::abs(a - b), 360.0);
+  return d > 180.0 ? 360.0 - d : d;
 }
 
 double mean_of(const std::vector<double>& v) {
@@ -79,6 +92,85 @@ std::vector<Prediction> read_predictions(const std::string& path) {
     predictions.push_back(std::move(p));
   }
   return predictions;
+}
+
+GroupMetrics::GroupMetrics() {
+  const size_t thresholds = iou_thresholds().size();
+  true_positives.assign(thresholds, 0), false_positives.assign(thresholds, 0), false_negatives.assign(thresholds, 0);
+  for (const auto& [lo, hi] : width_bands()) {
+    WidthBand band;
+    band.min_px = lo, band.max_px = hi;
+    bands.push_back(band);
+  }
+}
+
+void GroupMetrics::add(const annotations::FrameRecord& t, const FrameOutput* p, std::optional<double> ms) {
+  const bool visible = t.bbox_px.has_value() && t.visible_fraction > 0.0;
+  const bool has_box = p && p->bbox_px;
+  const double overlap = has_box && visible ? tracker::box_iou(*p->bbox_px, *t.bbox_px) : 0.0;
+  ++frames;
+  if (ms) frame_ms.push_back(*ms);
+  const std::vector<double>& thresholds = iou_thresholds();
+  for (size_t k = 0; k < thresholds.size(); ++k) {
+    if (!visible) {
+      if (has_box) ++false_positives[k];
+    } else if (!has_box) {
+      ++false_negatives[k];
+    } else if (is_match(overlap, thresholds[k])) {
+      ++true_positives[k];
+    } else {
+      ++false_positives[k];  // the box is wrong, and the marker is missed
+      ++false_negatives[k];
+    }
+  }
+  if (!visible) {
+    if (has_box) ++outputs_without_marker;
+    return;
+  }
+  ++marker_frames;
+  if (t.altitude_m) found_by_altitude.emplace_back(*t.altitude_m, has_box && is_match(overlap, 0.5));
+  WidthBand* band = nullptr;
+  if (t.marker_width_px)
+    for (WidthBand& b : bands)
+      if (*t.marker_width_px >= b.min_px && *t.marker_width_px < b.max_px) band = &b;
+  if (p && p->center_px && t.center_px) {
+    const double e = std::hypot((*p->center_px)[0] - (*t.center_px)[0], (*p->center_px)[1] - (*t.center_px)[1]);
+    center_errors_px.push_back(e);
+    center_error_altitudes_m.push_back(t.altitude_m.value_or(kNaN));
+    if (band) band->center_errors_px.push_back(e);
+  }
+  if (p && p->center_px && t.direction_deg) {
+    ++direction_asked;
+    if (band) ++band->direction_asked;
+    if (p->direction_deg) {
+      const double e = wrapped_angle_difference_deg(*p->direction_deg, *t.direction_deg);
+      direction_errors_deg.push_back(e);
+      if (band) band->direction_errors_deg.push_back(e);
+    }
+  }
+}
+
+void GroupMetrics::merge(const GroupMetrics& o) {
+  auto append = [](auto& into, const auto& more) { into.insert(into.end(), more.begin(), more.end()); };
+  frames += o.frames;
+  marker_frames += o.marker_frames;
+  outputs_without_marker += o.outputs_without_marker;
+  for (size_t k = 0; k < true_positives.size(); ++k) {
+    true_positives[k] += o.true_positives[k];
+    false_positives[k] += o.false_positives[k];
+    false_negatives[k] += o.false_negatives[k];
+  }
+  append(center_errors_px, o.center_errors_px);
+  append(center_error_altitudes_m, o.center_error_altitudes_m);
+  append(direction_errors_deg, o.direction_errors_deg);
+  direction_asked += o.direction_asked;
+  append(frame_ms, o.frame_ms);
+  append(found_by_altitude, o.found_by_altitude);
+  for (size_t b = 0; b < bands.size(); ++b) {
+    append(bands[b].center_errors_px, o.bands[b].center_errors_px);
+    append(bands[b].direction_errors_deg, o.bands[b].direction_errors_deg);
+    bands[b].direction_asked += o.bands[b].direction_asked;
+  }
 }
 
 double GroupMetrics::precision(size_t t) const {
@@ -180,7 +272,6 @@ MethodMetrics evaluate(const std::string& name, const std::vector<annotations::F
   for (const Prediction& p : predictions) by_image[p.record.image] = &p;
   MethodMetrics metrics;
   metrics.name = name;
-  const size_t thresholds = iou_thresholds().size();
   for (const annotations::FrameRecord& t : truth) {
     const auto it = by_image.find(t.image);
     const Prediction* p = it == by_image.end() ? nullptr : it->second;
@@ -190,60 +281,37 @@ MethodMetrics evaluate(const std::string& name, const std::vector<annotations::F
                                  "' of the ground truth (use --missing-as-miss to count such frames as misses)");
       ++metrics.missing_frames;
     }
-    const bool visible = t.bbox_px.has_value() && t.visible_fraction > 0.0;
-    const double overlap = p && p->record.bbox_px && visible ? tracker::box_iou(*p->record.bbox_px, *t.bbox_px) : 0.0;
-    for (const std::string& group : groups_of(t)) {
-      GroupMetrics& g = metrics.groups[group];
-      if (g.true_positives.empty()) {
-        g.true_positives.assign(thresholds, 0), g.false_positives.assign(thresholds, 0),
-            g.false_negatives.assign(thresholds, 0);
-        for (const auto& [lo, hi] : width_bands()) {
-          WidthBand band;
-          band.min_px = lo, band.max_px = hi;
-          g.bands.push_back(band);
-        }
-      }
-      ++g.frames;
-      if (p && p->frame_ms) g.frame_ms.push_back(*p->frame_ms);
-      const bool has_box = p && p->record.bbox_px;
-      for (size_t k = 0; k < thresholds; ++k) {
-        if (!visible) {
-          if (has_box) ++g.false_positives[k];
-        } else if (!has_box) {
-          ++g.false_negatives[k];
-        } else if (overlap > iou_thresholds()[k]) {
-          ++g.true_positives[k];
-        } else {
-          ++g.false_positives[k];  // the box is wrong, and the marker is missed
-          ++g.false_negatives[k];
-        }
-      }
-      if (!visible) continue;
-      ++g.marker_frames;
-      if (t.altitude_m) g.found_by_altitude.emplace_back(*t.altitude_m, has_box && overlap > 0.5);
-      WidthBand* band = nullptr;
-      if (t.marker_width_px)
-        for (WidthBand& b : g.bands)
-          if (*t.marker_width_px >= b.min_px && *t.marker_width_px < b.max_px) band = &b;
-      if (p && p->record.center_px && t.center_px) {
-        const double e = std::hypot((*p->record.center_px)[0] - (*t.center_px)[0],
-                                    (*p->record.center_px)[1] - (*t.center_px)[1]);
-        g.center_errors_px.push_back(e);
-        g.center_error_altitudes_m.push_back(t.altitude_m.value_or(kNaN));
-        if (band) band->center_errors_px.push_back(e);
-      }
-      if (p && p->record.center_px && t.direction_deg) {
-        ++g.direction_asked;
-        if (band) ++band->direction_asked;
-        if (p->record.direction_deg) {
-          const double e = tracker::wrapped_angle_difference_deg(*p->record.direction_deg, *t.direction_deg);
-          g.direction_errors_deg.push_back(e);
-          if (band) band->direction_errors_deg.push_back(e);
-        }
-      }
-    }
+    FrameOutput output;
+    if (p) output = {p->record.center_px, p->record.direction_deg, p->record.bbox_px};
+    for (const std::string& group : groups_of(t))
+      metrics.groups[group].add(t, p ? &output : nullptr, p ? p->frame_ms : std::nullopt);
   }
   return metrics;
+}
+
+void TrackSummary::add(const annotations::FrameRecord* truth, const FrameOutput& output, double frame_ms,
+                       bool was_skipped) {
+  ++frames;
+  total_ms += frame_ms;
+  skipped += was_skipped ? 1 : 0;
+  if (truth) scored.add(*truth, &output, std::nullopt);
+}
+
+void TrackSummary::merge(const TrackSummary& o) {
+  scored.merge(o.scored);
+  frames += o.frames;
+  skipped += o.skipped;
+  total_ms += o.total_ms;
+}
+
+double TrackSummary::recall() const { return scored.marker_frames ? scored.recall_at(0.5) : 0.0; }
+double TrackSummary::mean_center_error_px() const { return mean_of(scored.center_errors_px); }
+double TrackSummary::median_center_error_px() const { return median_of(scored.center_errors_px); }
+double TrackSummary::mean_direction_error_deg() const { return mean_of(scored.direction_errors_deg); }
+double TrackSummary::median_direction_error_deg() const { return median_of(scored.direction_errors_deg); }
+double TrackSummary::direction_known_share() const {
+  return scored.direction_asked ? static_cast<double>(scored.direction_errors_deg.size()) / scored.direction_asked
+                                : 0.0;
 }
 
 }  // namespace ldy::evaluation

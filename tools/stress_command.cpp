@@ -188,7 +188,7 @@ int run_stress(const StressOptions& options) {
               throw std::runtime_error("ldy track --method " + method + " failed on " + render.out_dir);
             const auto m = evaluation::evaluate(name, truth, evaluation::read_predictions(track.out), false, track.out);
             const auto& all = m.groups.at("all");
-            results[name][p.value] = {all.recall(4), evaluation::mean_of(all.center_errors_px)};
+            results[name][p.value] = {all.recall_at(0.5), evaluation::mean_of(all.center_errors_px)};
           }
         }
         if (!options.quiet) std::printf("ldy stress: %s %s done\n", sweep.name.c_str(), p.label.c_str());

@@ -47,13 +47,13 @@ json optional_json(const std::optional<std::array<double, N>>& v) {
 
 }  // namespace
 
-std::string truth_summary_text(const tracker::TrackSummary& summary) {
+std::string truth_summary_text(const evaluation::TrackSummary& summary) {
   char text[512];
   std::snprintf(text, sizeof text, "recall (IoU >= 0.5) %.3f of %d marker frames; centre error mean %.2f px, median %.2f px; ",
-                summary.recall(), summary.marker_frames, summary.mean_center_error_px(),
+                summary.recall(), summary.marker_frames(), summary.mean_center_error_px(),
                 summary.median_center_error_px());
   std::string out = text;
-  if (summary.direction_errors_deg.empty()) {
+  if (summary.direction_errors_deg().empty()) {
     out += "direction not measured on any frame; ";
   } else {
     std::snprintf(text, sizeof text, "direction error mean %.2f deg, median %.2f deg, known on %.0f %% of frames; ",
@@ -61,10 +61,10 @@ std::string truth_summary_text(const tracker::TrackSummary& summary) {
                   100.0 * summary.direction_known_share());
     out += text;
   }
-  return out + std::to_string(summary.false_outputs) + " false outputs";
+  return out + std::to_string(summary.false_outputs()) + " false outputs";
 }
 
-int run_track(const TrackOptions& options, tracker::TrackSummary* summary_out) {
+int run_track(const TrackOptions& options, evaluation::TrackSummary* summary_out) {
   try {
     const std::optional<tracker::TrackerOptions> ldy_options = tracker::tracker_options_for_method(options.method);
     const bool box_method = tracker::is_box_tracker(options.method);
@@ -145,7 +145,7 @@ int run_track(const TrackOptions& options, tracker::TrackSummary* summary_out) {
     if (!options.overlay.empty()) overlay = std::make_unique<OverlayWriter>(options.overlay, options.fps);
 
     std::string lines;
-    tracker::TrackSummary summary;
+    evaluation::TrackSummary summary;
     tracker::RealtimeClock clock;
     auto read = [&](tracker::Frame& f, double& ms) {
       const auto start = std::chrono::steady_clock::now();
@@ -194,11 +194,8 @@ int run_track(const TrackOptions& options, tracker::TrackSummary* summary_out) {
       if (marker_tracker && !skip) line["timing_ms"]["modelled"] = tracker::frame_cost_ms(cost_table, r.work);
       if (!frame.sequence.empty()) line["sequence"] = frame.sequence;
       lines += line.dump() + "\n";
-      if (frame.truth)
-        tracker::accumulate(summary, *frame.truth, r.center_px, r.direction_deg, r.bbox_px, r.times.total_ms);
-      else
-        summary.frames++, summary.total_ms += r.times.total_ms;
-      summary.skipped += skip ? 1 : 0;
+      summary.add(frame.truth, {r.center_px, r.direction_deg, r.bbox_px}, r.times.total_ms,
+                  skip);
       if (overlay) {
         cv::Mat drawn = frame.bgr.clone();
         tracker::draw_overlay(drawn, r);

@@ -5,7 +5,7 @@
 
 #include <string>
 
-#include "tracker/track_metrics.h"
+#include "evaluation/metrics.h"
 
 namespace ldy::tools {
 
@@ -36,10 +36,10 @@ std::string default_model_path();
 
 // The summary line against the ground truth: recall, centre error, direction
 // error (or that no frame had a direction), false outputs.
-std::string truth_summary_text(const tracker::TrackSummary& summary);
+std::string truth_summary_text(const evaluation::TrackSummary& summary);
 
 // Returns the exit status; prints errors naming the file. `summary` (if not
 // null) receives the figures against the ground truth.
-int run_track(const TrackOptions& options, tracker::TrackSummary* summary = nullptr);
+int run_track(const TrackOptions& options, evaluation::TrackSummary* summary = nullptr);
 
 }  // namespace ldy::tools

@@ -12,7 +12,6 @@ add_library(ldy_tracker
   marker_fit.cpp
   cost_model.cpp
   overlay.cpp
-  track_metrics.cpp
   baseline_trackers.cpp
   fiducial_detectors.cpp
 )

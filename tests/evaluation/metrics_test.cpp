@@ -83,6 +83,42 @@ std::vector<Prediction> perturbed_predictions(const std::vector<annotations::Fra
   return predictions;
 }
 
+// One rule for every score: a box matches at threshold t when IoU >= t. The
+// four shifted boxes have IoU 1200 / 2000 = 0.6 exactly: matches at 0.6,
+// not at 0.7. ldy track's summary scores the same frames the same way.
+TEST(Eval, ABoxMatchesAtItsIouExactlyAndTheTrackSummaryAgrees) {
+  const auto truth = truth_frames();
+  const auto predictions = perturbed_predictions(truth);
+  const GroupMetrics& all = evaluate("perturbed", truth, predictions, false, "p.jsonl").groups.at("all");
+  EXPECT_EQ(all.true_positives[threshold_index(0.6)], 7);
+  EXPECT_EQ(all.true_positives[threshold_index(0.7)], 3);
+  EXPECT_EQ(all.outputs_without_marker, 1);
+  TrackSummary summary;
+  for (size_t i = 0; i < truth.size(); ++i) {
+    const auto& r = predictions[i].record;
+    summary.add(&truth[i], {r.center_px, r.direction_deg, r.bbox_px}, 10.0, false);
+  }
+  summary.add(nullptr, {}, 10.0, true);  // a frame without ground truth, skipped
+  EXPECT_EQ(summary.frames, 11);
+  EXPECT_EQ(summary.marker_frames(), 8);
+  EXPECT_DOUBLE_EQ(summary.recall(), all.recall_at(0.5));
+  EXPECT_EQ(summary.false_outputs(), 1);
+  EXPECT_DOUBLE_EQ(summary.mean_center_error_px(), mean_of(all.center_errors_px));
+  EXPECT_DOUBLE_EQ(summary.fps(), 1000.0 * 10 / 110);  // 10 frames processed in 110 ms
+  EXPECT_THROW(threshold_index(0.55), std::invalid_argument);
+}
+
+TEST(Eval, TwoHalvesMergedScoreAsTheWhole) {
+  const auto truth = truth_frames();
+  const auto predictions = perturbed_predictions(truth);
+  const GroupMetrics whole = evaluate("p", truth, predictions, false, "p.jsonl").groups.at("all");
+  const std::vector<annotations::FrameRecord> first(truth.begin(), truth.begin() + 5), second(truth.begin() + 5, truth.end());
+  GroupMetrics merged = evaluate("p", first, predictions, false, "p.jsonl").groups.at("all");
+  merged.merge(evaluate("p", second, predictions, false, "p.jsonl").groups.at("all"));
+  EXPECT_EQ(merged.to_json(), whole.to_json());
+  EXPECT_EQ(merged.outputs_without_marker, whole.outputs_without_marker);
+}
+
 TEST(Eval, KnownPerturbationsGiveTheExpectedNumbers) {
   const auto truth = truth_frames();
   const auto predictions = perturbed_predictions(truth);
@@ -164,7 +200,7 @@ TEST(Eval, MissingFramesAreAnErrorOrMissesWhenAsked) {
   }
   const MethodMetrics m = evaluate("m", truth, predictions, true, "short.jsonl");
   EXPECT_EQ(m.missing_frames, 1);
-  EXPECT_NEAR(m.groups.at("all").recall(4), 7.0 / 8.0, 1e-12);
+  EXPECT_NEAR(m.groups.at("all").recall_at(0.5), 7.0 / 8.0, 1e-12);
 }
 
 TEST(Eval, BrokenPredictionLinesNameTheFileAndLine) {

@@ -8,6 +8,7 @@
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
+#include "annotations/frame_record.h"
 #include "tests/test_files.h"
 #include "tools/render_command.h"
 #include "tracker/realtime_clock.h"
@@ -15,13 +16,18 @@
 namespace ldy::tools {
 namespace {
 
-tracker::TrackSummary summary_of_two_frames() {
-  tracker::TrackSummary s;
-  s.frames = 2;
-  s.marker_frames = 2;
-  s.found = 2;
-  s.center_errors_px = {1.0, 3.0};
-  s.direction_asked = 2;
+// Two frames whose marker the tracker found, 1 px and 3 px off centre; the
+// truth has a direction, the output has one on the frames in `directions`.
+evaluation::TrackSummary summary_of_two_frames(const std::vector<std::optional<double>>& directions = {{}, {}}) {
+  evaluation::TrackSummary s;
+  for (int i = 0; i < 2; ++i) {
+    annotations::FrameRecord truth;
+    truth.bbox_px = std::array<double, 4>{100, 100, 140, 140};
+    truth.center_px = std::array<double, 2>{120, 120};
+    truth.direction_deg = 30.0;
+    truth.visible_fraction = 1.0;
+    s.add(&truth, {std::array<double, 2>{120.0 + (i ? 3.0 : 1.0), 120}, directions[i], truth.bbox_px}, 1.0, false);
+  }
   return s;
 }
 
@@ -34,8 +40,7 @@ TEST(TrackSummaryText, SaysTheDirectionWasNotMeasuredWhenNoFrameHadOne) {
 }
 
 TEST(TrackSummaryText, GivesTheDirectionErrorWhenFramesHadOne) {
-  tracker::TrackSummary s = summary_of_two_frames();
-  s.direction_errors_deg = {2.0};
+  const evaluation::TrackSummary s = summary_of_two_frames({32.0, std::nullopt});
   const std::string text = truth_summary_text(s);
   EXPECT_NE(text.find("direction error mean 2.00 deg, median 2.00 deg, known on 50 % of frames"),
             std::string::npos) << text;
@@ -82,7 +87,7 @@ TEST(TrackCommand, RealtimeSkipsFramesWhenTheTrackerIsSlowerThanTheClock) {
   TrackOptions track;
   track.input = render_close_frames(dir);
   track.quiet = true;
-  tracker::TrackSummary offline, realtime;
+  evaluation::TrackSummary offline, realtime;
   track.out = (dir / "offline.jsonl").string();
   ASSERT_EQ(run_track(track, &offline), 0);
   track.out = (dir / "realtime.jsonl").string();
@@ -95,7 +100,7 @@ TEST(TrackCommand, RealtimeSkipsFramesWhenTheTrackerIsSlowerThanTheClock) {
   // Each frame costs over 5 ms, so over 1 s at 200x: at most the first and
   // the last of 12 frames (0.37 s of clock) are taken.
   EXPECT_GE(realtime.skipped, 10);
-  EXPECT_LE(realtime.found, realtime.frames - realtime.skipped);
+  EXPECT_LE(realtime.found(), realtime.frames - realtime.skipped);
   std::ifstream in(track.out);
   std::string line;
   int skipped_lines = 0, frame = 0;
@@ -129,7 +134,7 @@ TEST(TrackCommand, ModelledLatencySkipsTheSameFramesEveryRun) {
   track.slowdown = 3;  // a tracked crop's modelled ~27 ms becomes ~80 ms: over two frames of the clock
   auto states = [&](const std::string& name) {
     track.out = (dir / name).string();
-    tracker::TrackSummary summary;
+    evaluation::TrackSummary summary;
     EXPECT_EQ(run_track(track, &summary), 0);
     std::ifstream in(track.out);
     std::string line, out;

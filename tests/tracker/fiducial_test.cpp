@@ -11,9 +11,12 @@
 #include "tests/test_files.h"
 #include "tools/render_command.h"
 #include "tools/track_command.h"
+#include "evaluation/metrics.h"
 
 namespace ldy::tracker {
 namespace {
+
+using evaluation::TrackSummary;
 
 namespace fs = std::filesystem;
 

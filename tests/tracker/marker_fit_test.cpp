@@ -13,10 +13,12 @@
 #include "render/image_io.h"
 #include "render/ray_scene.h"
 #include "tests/render/image_measure.h"
-#include "tracker/track_metrics.h"
+#include "evaluation/metrics.h"
 
 namespace ldy::tracker {
 namespace {
+
+using evaluation::wrapped_angle_difference_deg;
 
 struct Rendered {
   cv::Mat gray;

@@ -19,9 +19,12 @@
 #include "scenes/scene_loader.h"
 #include "tools/render_command.h"
 #include "tools/track_command.h"
+#include "evaluation/metrics.h"
 
 namespace ldy::tracker {
 namespace {
+
+using evaluation::TrackSummary;
 
 namespace fs = std::filesystem;
 
@@ -68,24 +71,11 @@ Tracked render_and_track(const std::string& name, const std::string& method = "l
                 "known %.2f, false outputs %d, %d frames\n",
                 name.c_str(), tag.c_str(), method.c_str(), t.summary.recall(), t.summary.mean_center_error_px(),
                 t.summary.median_center_error_px(), t.summary.median_direction_error_deg(),
-                t.summary.direction_known_share(), t.summary.false_outputs, t.summary.frames);
+                t.summary.direction_known_share(), t.summary.false_outputs(), t.summary.frames);
   return t;
 }
 
 class TrackedSequence : public ::testing::TestWithParam<Expectation> {};
-
-// The summaries of several renderings as one (frames pooled).
-void pool(TrackSummary& into, const TrackSummary& more) {
-  into.frames += more.frames;
-  into.marker_frames += more.marker_frames;
-  into.found += more.found;
-  into.false_outputs += more.false_outputs;
-  into.center_errors_px.insert(into.center_errors_px.end(), more.center_errors_px.begin(), more.center_errors_px.end());
-  into.direction_errors_deg.insert(into.direction_errors_deg.end(), more.direction_errors_deg.begin(),
-                                   more.direction_errors_deg.end());
-  into.direction_asked += more.direction_asked;
-  into.total_ms += more.total_ms;
-}
 
 TEST_P(TrackedSequence, MeetsTheShippedModelsFigures) {
   const Expectation e = GetParam();
@@ -96,7 +86,7 @@ TEST_P(TrackedSequence, MeetsTheShippedModelsFigures) {
     const uint64_t first = scenes::load_scene_file(std::string(LDY_SOURCE_DIR) + "/tests/tracker/sequences/" +
                                                    e.sequence + ".yaml")
                                .description.seed;
-    for (int i = 0; i < e.seeds; ++i) pool(summary, render_and_track(e.sequence, "ldy", first + uint64_t(i)).summary);
+    for (int i = 0; i < e.seeds; ++i) summary.merge(render_and_track(e.sequence, "ldy", first + uint64_t(i)).summary);
     if (std::getenv("LDY_PRINT_FIGURES"))
       std::printf("[figures] %s, %d seeds pooled: recall %.3f, centre error mean %.2f px\n", e.sequence, e.seeds,
                   summary.recall(), summary.mean_center_error_px());
@@ -151,10 +141,10 @@ TEST(TrackedSequence, AWhiteRingAndADiscWithoutAMarkerGiveNoBox) {
   // and the disc pass the acquisition now and then, but their tracks are weak
   // (confidence 0.05-0.25), and from 20 px they show no wedge.
   const Tracked t = render_and_track("look-alikes");
-  ASSERT_EQ(t.summary.marker_frames, 0);
+  ASSERT_EQ(t.summary.marker_frames(), 0);
   ASSERT_EQ(t.summary.frames, 52);
-  if (std::getenv("LDY_PRINT_FIGURES")) std::printf("[figures] look-alikes: %d false outputs\n", t.summary.false_outputs);
-  EXPECT_LE(t.summary.false_outputs, 2);  // measured 0 (43 before weak tracks were hidden)
+  if (std::getenv("LDY_PRINT_FIGURES")) std::printf("[figures] look-alikes: %d false outputs\n", t.summary.false_outputs());
+  EXPECT_LE(t.summary.false_outputs(), 2);  // measured 0 (43 before weak tracks were hidden)
 }
 
 TEST(TrackedSequence, APredictedTrackBridgesAShortFullOcclusionAndReacquires) {
