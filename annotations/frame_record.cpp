@@ -57,6 +57,30 @@ std::optional<int> optional_int(const json& obj, const char* key, const std::str
 
 }  // namespace
 
+json to_json(const TrackRecord& r) {
+  json timing = {{"read", r.timing_ms.read},       {"preprocess", r.timing_ms.preprocess},
+                 {"detect", r.timing_ms.detect},   {"profile", r.timing_ms.profile},
+                 {"kalman", r.timing_ms.kalman},   {"track", r.timing_ms.track}};
+  if (r.timing_ms.modelled) timing["modelled"] = *r.timing_ms.modelled;
+  json j = {{"image", r.image},
+            {"frame", r.frame},
+            {"time_s", r.time_s},
+            {"direction_confidence", r.direction_confidence},
+            {"confidence", r.confidence},
+            {"state", r.state},
+            {"method", r.method},
+            {"full_frame", r.full_frame},
+            {"refined", r.refined},
+            {"direction_measured", r.direction_measured},
+            {"direction_gated", r.direction_gated},
+            {"timing_ms", timing}};
+  put(j, "center_px", r.center_px);
+  put(j, "direction_deg", r.direction_deg);
+  put(j, "bbox_px", r.bbox_px);
+  if (r.sequence) j["sequence"] = *r.sequence;
+  return j;
+}
+
 json to_json(const FrameRecord& r) {
   json j;
   j["image"] = r.image;

@@ -43,6 +43,33 @@ struct FrameRecord {
 
 nlohmann::json to_json(const FrameRecord& record);
 
+// One line of a tracker's output (`ldy track`; docs/tracker.md): the frame
+// fields above that a tracker knows, and what it did on the frame. ldy eval
+// reads these lines as FrameRecords (plus timing_ms and method).
+struct TrackRecord {
+  std::string image;
+  int frame = 0;
+  double time_s = 0.0;
+  std::optional<std::string> sequence;             // datasets only
+  std::optional<std::array<double, 2>> center_px;
+  std::optional<double> direction_deg;
+  double direction_confidence = 0.0;
+  std::optional<std::array<double, 4>> bbox_px;
+  double confidence = 0.0;
+  std::string state;          // detected, predicted, lost, skipped
+  std::string method;         // as given to ldy track, "-full" added for --full-frame
+  bool full_frame = false;    // the full-frame network ran on this frame
+  bool refined = false;       // the centre was measured by the Profile Checker or the pattern fit
+  bool direction_measured = false;
+  bool direction_gated = false;
+  struct Timing {
+    double read = 0, preprocess = 0, detect = 0, profile = 0, kalman = 0, track = 0;
+    std::optional<double> modelled;  // the cost model's figure (ldy methods, frames not skipped)
+  } timing_ms;
+};
+
+nlohmann::json to_json(const TrackRecord& record);
+
 // Throws std::runtime_error naming `where` (e.g. "file.jsonl:12") and the field.
 FrameRecord from_json(const nlohmann::json& j, const std::string& where);
 

@@ -1,5 +1,16 @@
 include(GoogleTest)
 
+# Time limits, in seconds; a sanitizer build runs everything 3-10 times
+# slower (docs/reliability.md, "Sanitizers"), so its limits are 3 times longer.
+if(LDY_SANITIZE)
+  set(LDY_TIMEOUT_SCALE 3)
+else()
+  set(LDY_TIMEOUT_SCALE 1)
+endif()
+math(EXPR LDY_TIMEOUT_TEST "600 * ${LDY_TIMEOUT_SCALE}")
+math(EXPR LDY_TIMEOUT_SERIAL "1200 * ${LDY_TIMEOUT_SCALE}")
+math(EXPR LDY_TIMEOUT_CLUSTER "900 * ${LDY_TIMEOUT_SCALE}")
+
 # One test program per library, named after the folder it checks.
 # ldy_test(name [SERIAL] sources...): SERIAL tests run alone.
 function(ldy_test name)
@@ -11,9 +22,9 @@ function(ldy_test name)
   target_compile_definitions(${name} PRIVATE LDY_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
   if(ARG_SERIAL)
     gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60
-                         PROPERTIES TIMEOUT 1200 RUN_SERIAL TRUE ENVIRONMENT OMP_WAIT_POLICY=PASSIVE)
+                         PROPERTIES TIMEOUT ${LDY_TIMEOUT_SERIAL} RUN_SERIAL TRUE ENVIRONMENT OMP_WAIT_POLICY=PASSIVE)
   else()
-    gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
+    gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT ${LDY_TIMEOUT_TEST})
   endif()
 endfunction()
 
@@ -58,7 +69,7 @@ target_link_libraries(test_training PRIVATE ldy_training nlohmann_json::nlohmann
 ldy_test(test_tracker tracker/profile_checker_test.cpp tracker/kalman_test.cpp tracker/inputs_test.cpp
          tracker/sequence_test.cpp tracker/fiducial_test.cpp tracker/shipped_model_test.cpp tracker/ring_proposals_test.cpp
          tracker/baseline_trackers_test.cpp tracker/marker_fit_test.cpp tracker/cost_model_test.cpp
-         tracker/acquisition_test.cpp
+         tracker/acquisition_test.cpp tracker/methods_test.cpp
          render/image_measure.cpp)
 target_link_libraries(test_tracker PRIVATE ldy_tracker)
 ldy_test(test_evaluation evaluation/metrics_test.cpp)
@@ -72,7 +83,7 @@ target_link_libraries(test_landing PRIVATE ldy_landing nlohmann_json::nlohmann_j
 # skipped without what scripts/install-deps.sh --cluster installs.
 add_test(NAME cluster.slurm
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cluster/slurm_test.sh $<TARGET_FILE:ldy> ${PROJECT_SOURCE_DIR})
-set_tests_properties(cluster.slurm PROPERTIES TIMEOUT 900 SKIP_RETURN_CODE 77)
+set_tests_properties(cluster.slurm PROPERTIES TIMEOUT ${LDY_TIMEOUT_CLUSTER} SKIP_RETURN_CODE 77)
 add_test(NAME cluster.k8s_manifest
          COMMAND ${LDY_SYSTEM_PYTHON3} ${CMAKE_CURRENT_SOURCE_DIR}/cluster/k8s_manifest_check.py
                  ${PROJECT_SOURCE_DIR} --self-test)
@@ -82,4 +93,4 @@ set_tests_properties(cluster.k8s_manifest PROPERTIES SKIP_RETURN_CODE 77)
 # equals an uninterrupted run byte for byte.
 add_test(NAME tools.kill_resume
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/tools/kill_resume_test.sh $<TARGET_FILE:ldy> ${PROJECT_SOURCE_DIR})
-set_tests_properties(tools.kill_resume PROPERTIES TIMEOUT 600)
+set_tests_properties(tools.kill_resume PROPERTIES TIMEOUT ${LDY_TIMEOUT_TEST})

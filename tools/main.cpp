@@ -16,6 +16,7 @@
 #include "tools/stress_command.h"
 #include "tools/track_command.h"
 #include "tools/training_commands.h"
+#include "tracker/methods.h"
 
 namespace {
 
@@ -129,13 +130,16 @@ int main(int argc, char** argv) {
       ->required();
   track_cmd->add_option("--out", track.out, "JSON-lines results")->capture_default_str();
   track_cmd->add_option("--overlay", track.overlay, "Overlay video (.mp4, .avi) or image folder");
+  std::string method_help;
+  std::vector<std::string> method_names;
+  for (const auto& m : ldy::tracker::methods()) {
+    method_help += std::string(method_help.empty() ? "" : "; ") + m.name + ": " + m.summary;
+    method_names.push_back(m.name);
+  }
   track_cmd->add_option("--method", track.method,
-                        "ldy (the pattern fit, Profile Checker v2 where it fails), ldy-pc2 (the paper's: v2 on boxes of "
-                        "150 px and more only), ldy-pc1, ldy-nopc; baselines from the first frame's true box: "
-                        "kcf, csrt, mil, tld, medianflow, atm; fiducials (marker type apriltag / aruco): apriltag, aruco")
+                        method_help + " (the box trackers start from the first frame's true box)")
       ->capture_default_str()
-      ->check(CLI::IsMember(
-          {"ldy", "ldy-pc2", "ldy-pc1", "ldy-nopc", "kcf", "csrt", "mil", "tld", "medianflow", "atm", "apriltag", "aruco"}));
+      ->check(CLI::IsMember(method_names));
   track_cmd->add_option("--tag-id", track.tag_id, "apriltag / aruco: the tag id to find")->capture_default_str();
   track_cmd->add_flag("--full-frame", track.full_frame,
                       "Run the full 320x320 network on every frame (no crops around the prediction)");
@@ -177,7 +181,11 @@ int main(int argc, char** argv) {
   stress_cmd->add_option("--model", stress.model, "lightDenseYOLO ONNX (default: the shipped model)");
   stress_cmd->add_option("--out", stress.out_dir, "Report folder: stress.md, stress.json, plots, the frames")
       ->required();
-  stress_cmd->add_option("--methods", stress.methods, "Methods (default: all)")->delimiter(',');
+  std::string stress_defaults;
+  for (const auto& name : ldy::tracker::stress_default_methods()) stress_defaults += (stress_defaults.empty() ? "" : ",") + name;
+  stress_cmd->add_option("--methods", stress.methods, "Methods of ldy track (default: " + stress_defaults + ")")
+      ->delimiter(',')
+      ->check(CLI::IsMember(method_names));
   stress_cmd->add_option("--sweeps", stress.sweeps, "altitude, fog, wind, sun, shutter, distractors (default: all)")
       ->delimiter(',');
   stress_cmd->add_option("--frames", stress.frames, "Frames per point")->capture_default_str();

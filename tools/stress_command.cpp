@@ -133,7 +133,8 @@ std::string scene_yaml(const Point& p, const std::string& sweep, unsigned seed, 
 }
 
 bool method_runs_on(const std::string& method, const std::string& marker) {
-  if (method == "apriltag" || method == "aruco") return marker == method;
+  const tracker::MethodInfo* info = tracker::find_method(method);
+  if (info && info->family == tracker::MethodFamily::kFiducial) return marker == method;
   return marker == "landing";
 }
 
@@ -153,7 +154,7 @@ int run_stress(const StressOptions& options) {
     std::string md = "# ldy stress\n\nEach point: " + std::to_string(options.frames) +
                      " frames of a slow descent (1.5 m/s) at 30 fps over " + options.ground + ", seed " +
                      std::to_string(options.seed) +
-                     "; every method on the same frames. Recall: output box with IoU > 0.5; CLE: mean centre "
+                     "; every method on the same frames. Recall: output box with IoU >= 0.5; CLE: mean centre "
                      "error (px) on frames with an output.\n";
     for (const Sweep& sweep : sweeps) {
       // method -> value -> (recall, cle, sun elevation)

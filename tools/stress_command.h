@@ -8,13 +8,14 @@
 #include <string>
 #include <vector>
 
+#include "tracker/methods.h"
+
 namespace ldy::tools {
 
 struct StressOptions {
   std::string model;        // ONNX for the ldy methods (default: the shipped one)
   std::string out_dir;
-  std::vector<std::string> methods = {"ldy", "ldy-pc1", "ldy-nopc", "kcf", "csrt", "mil",
-                                      "tld", "medianflow", "atm", "apriltag", "aruco"};
+  std::vector<std::string> methods = tracker::stress_default_methods();  // names of tracker/methods.h
   std::vector<std::string> sweeps = {"altitude", "fog", "wind", "sun", "shutter", "distractors"};
   int frames = 13;          // frames per sweep point (a 0.4 s stretch of descent at 30 fps)
   unsigned seed = 1;

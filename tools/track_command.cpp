@@ -9,43 +9,28 @@
 #include <limits>
 #include <memory>
 
-#include <nlohmann/json.hpp>
 #include <opencv2/core/utility.hpp>
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/videoio.hpp>
 
 #include "annotations/atomic_file.h"
 #include "tools/overlay_writer.h"
-#include "tracker/baseline_trackers.h"
+#include "annotations/frame_record.h"
 #include "tracker/cost_model.h"
-#include "tracker/detector.h"
-#include "tracker/fiducial_detectors.h"
 #include "tracker/frame_source.h"
-#include "tracker/marker_tracker.h"
+#include "tracker/methods.h"
 #include "tracker/overlay.h"
 #include "tracker/realtime_clock.h"
 
 namespace ldy::tools {
 
 namespace fs = std::filesystem;
-using json = nlohmann::json;
 
 std::string default_model_path() {
   const char* relative = "models/lightdenseyolo.onnx";
   if (fs::exists(relative)) return relative;
   return std::string(LDY_SOURCE_DIR) + "/" + relative;
 }
-
-namespace {
-
-json optional_json(const std::optional<double>& v) { return v ? json(*v) : json(nullptr); }
-template <size_t N>
-json optional_json(const std::optional<std::array<double, N>>& v) {
-  return v ? json(*v) : json(nullptr);
-}
-
-
-}  // namespace
 
 std::string truth_summary_text(const evaluation::TrackSummary& summary) {
   char text[512];
@@ -66,14 +51,11 @@ std::string truth_summary_text(const evaluation::TrackSummary& summary) {
 
 int run_track(const TrackOptions& options, evaluation::TrackSummary* summary_out) {
   try {
-    const std::optional<tracker::TrackerOptions> ldy_options = tracker::tracker_options_for_method(options.method);
-    const bool box_method = tracker::is_box_tracker(options.method);
-    const bool fiducial_method = tracker::is_fiducial_method(options.method);
-    if (!ldy_options && !box_method && !fiducial_method)
-      throw std::invalid_argument("--method must be one of ldy, ldy-pc2, ldy-pc1, ldy-nopc, kcf, csrt, mil, tld, medianflow, atm,"
-                                  " apriltag, aruco; not '" + options.method + "'");
-    tracker::TrackerOptions tracker_options = ldy_options.value_or(tracker::TrackerOptions{});
-    tracker_options.full_frame_every_frame = options.full_frame;
+    const tracker::MethodInfo* method = tracker::find_method(options.method);
+    if (!method)
+      throw std::invalid_argument("--method must be one of " + tracker::method_names() + "; not '" + options.method +
+                                  "'");
+    const bool ldy_method = method->family == tracker::MethodFamily::kLdy;
     if (options.threads < 1 || options.threads > kMaxThreads)
       throw std::invalid_argument("--threads must be from 1 to " + std::to_string(kMaxThreads));
     if (!(options.fps > 0.0 && options.fps <= 10000.0))  // NaN and inf fail too (inf made every time_s 0)
@@ -83,64 +65,20 @@ int run_track(const TrackOptions& options, evaluation::TrackSummary* summary_out
     if (options.latency != "clock" && options.latency != "model")
       throw std::invalid_argument("--latency must be clock or model, not '" + options.latency + "'");
     const bool latency_model = options.latency == "model";
-    if (latency_model && !ldy_options)
+    if (latency_model && !ldy_method)
       throw std::invalid_argument("--latency model: the cost model covers the ldy methods only, not " + options.method);
     const tracker::TrackerCostTable cost_table;
     cv::setNumThreads(options.threads);
     auto source = tracker::open_frame_source(options.input, options.fps);
-    std::unique_ptr<tracker::Detector> detector;
-    std::unique_ptr<tracker::MarkerTracker> marker_tracker;
-    std::unique_ptr<tracker::BoxTracker> box_tracker;
-    std::unique_ptr<tracker::FiducialDetector> fiducial;
-    if (fiducial_method) {
-      fiducial = tracker::make_fiducial_detector(options.method, options.threads);
-    } else if (box_method) {
-      if (!source->has_truth())
-        throw std::runtime_error("--method " + options.method + " starts from the first frame's ground-truth box: " +
-                                 options.input + " has no groundtruth.jsonl");
-      box_tracker = tracker::make_box_tracker(options.method);
-    } else {
-      detector = std::make_unique<tracker::Detector>(options.model.empty() ? default_model_path() : options.model);
-      marker_tracker = std::make_unique<tracker::MarkerTracker>(*detector, tracker_options);
-    }
-    bool box_started = false;
-    // One step of the chosen method on a frame.
-    auto step = [&](const tracker::Frame& frame) {
-      if (marker_tracker) {
-        if (frame.starts_sequence) marker_tracker->reset();
-        return marker_tracker->process(frame.bgr, frame.time_s);
-      }
-      tracker::TrackResult r;
-      const auto start = std::chrono::steady_clock::now();
-      if (fiducial) {
-        if (const auto d = fiducial->detect(frame.bgr, options.tag_id)) {
-          r.center_px = d->center_px;
-          r.bbox_px = d->bbox_px;
-          r.state = tracker::TrackState::kDetected;
-        }
-        r.times.total_ms =
-            std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
-        return r;
-      }
-      if (frame.starts_sequence) box_started = false;
-      if (!box_started) {
-        // Start on the sequence's first frame with a visible marker.
-        if (frame.truth && frame.truth->bbox_px && frame.truth->visible_fraction > 0.0) {
-          box_tracker->start(frame.bgr, *frame.truth->bbox_px);
-          box_started = true;
-          r.bbox_px = frame.truth->bbox_px;
-        }
-      } else {
-        r.bbox_px = box_tracker->update(frame.bgr);
-      }
-      if (r.bbox_px) {
-        const auto& b = *r.bbox_px;
-        r.center_px = std::array<double, 2>{(b[0] + b[2]) / 2, (b[1] + b[3]) / 2};
-        r.state = tracker::TrackState::kDetected;
-      }
-      r.times.total_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
-      return r;
-    };
+    if (method->family == tracker::MethodFamily::kBoxTracker && !source->has_truth())
+      throw std::runtime_error("--method " + options.method + " starts from the first frame's ground-truth box: " +
+                               options.input + " has no groundtruth.jsonl");
+    tracker::MethodSettings settings;
+    settings.model_path = options.model.empty() ? default_model_path() : options.model;
+    settings.full_frame = options.full_frame;
+    settings.tag_id = options.tag_id;
+    settings.threads = options.threads;
+    const std::unique_ptr<tracker::FrameTracker> frame_tracker = tracker::make_frame_tracker(options.method, settings);
     std::unique_ptr<OverlayWriter> overlay;
     if (!options.overlay.empty()) overlay = std::make_unique<OverlayWriter>(options.overlay, options.fps);
 
@@ -157,7 +95,7 @@ int run_track(const TrackOptions& options, evaluation::TrackSummary* summary_out
     tracker::Frame frame, next;
     double read_ms = 0.0, next_read_ms = 0.0;
     bool have = read(frame, read_ms);
-    if (have && marker_tracker) marker_tracker->prepare(frame.bgr.size());
+    if (have) frame_tracker->prepare(frame.bgr.size());
     while (have) {
       const bool have_next = read(next, next_read_ms);
       const bool last_of_stream = !have_next || next.starts_sequence;
@@ -166,34 +104,30 @@ int run_track(const TrackOptions& options, evaluation::TrackSummary* summary_out
       const bool skip = options.realtime && !clock.takes(frame.time_s, next_arrival);
       tracker::TrackResult r;
       if (!skip) {
-        r = step(frame);
+        r = frame_tracker->track(frame);
         const double cost_ms = latency_model ? tracker::frame_cost_ms(cost_table, r.work) : r.times.total_ms;
         clock.processed(frame.time_s, options.slowdown * cost_ms / 1000.0);
       }
-      json line = {{"image", frame.image},
-                   {"frame", frame.frame},
-                   {"time_s", frame.time_s},
-                   {"center_px", optional_json(r.center_px)},
-                   {"direction_deg", optional_json(r.direction_deg)},
-                   {"direction_confidence", r.direction_confidence},
-                   {"bbox_px", optional_json(r.bbox_px)},
-                   {"confidence", r.confidence},
-                   {"state", skip ? std::string("skipped") : tracker::to_string(r.state)},
-                   {"method", options.method + (options.full_frame && marker_tracker ? "-full" : "")},
-                   {"full_frame", r.used_full_frame},
-                   {"refined", r.refined},
-                   {"direction_measured", r.direction_measured},
-                   {"direction_gated", r.direction_gated},
-                   {"timing_ms",
-                    {{"read", read_ms},
-                     {"preprocess", r.times.preprocess_ms},
-                     {"detect", r.times.detect_ms},
-                     {"profile", r.times.profile_ms},
-                     {"kalman", r.times.kalman_ms},
-                     {"track", r.times.total_ms}}}};
-      if (marker_tracker && !skip) line["timing_ms"]["modelled"] = tracker::frame_cost_ms(cost_table, r.work);
-      if (!frame.sequence.empty()) line["sequence"] = frame.sequence;
-      lines += line.dump() + "\n";
+      annotations::TrackRecord line;
+      line.image = frame.image;
+      line.frame = frame.frame;
+      line.time_s = frame.time_s;
+      if (!frame.sequence.empty()) line.sequence = frame.sequence;
+      line.center_px = r.center_px;
+      line.direction_deg = r.direction_deg;
+      line.direction_confidence = r.direction_confidence;
+      line.bbox_px = r.bbox_px;
+      line.confidence = r.confidence;
+      line.state = skip ? std::string("skipped") : tracker::to_string(r.state);
+      line.method = options.method + (options.full_frame && ldy_method ? "-full" : "");
+      line.full_frame = r.used_full_frame;
+      line.refined = r.refined;
+      line.direction_measured = r.direction_measured;
+      line.direction_gated = r.direction_gated;
+      line.timing_ms = {read_ms, r.times.preprocess_ms, r.times.detect_ms, r.times.profile_ms, r.times.kalman_ms,
+                        r.times.total_ms, std::nullopt};
+      if (ldy_method && !skip) line.timing_ms.modelled = tracker::frame_cost_ms(cost_table, r.work);
+      lines += annotations::to_json(line).dump() + "\n";
       summary.add(frame.truth, {r.center_px, r.direction_deg, r.bbox_px}, r.times.total_ms,
                   skip);
       if (overlay) {

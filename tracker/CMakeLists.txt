@@ -14,6 +14,7 @@ add_library(ldy_tracker
   overlay.cpp
   baseline_trackers.cpp
   fiducial_detectors.cpp
+  methods.cpp
 )
 target_include_directories(ldy_tracker PUBLIC ${PROJECT_SOURCE_DIR})
 target_include_directories(ldy_tracker SYSTEM PUBLIC ${OpenCV_INCLUDE_DIRS})

@@ -114,10 +114,6 @@ class AdaptiveTemplateMatcher : public BoxTracker {
 
 }  // namespace
 
-bool is_box_tracker(const std::string& name) {
-  return name == "kcf" || name == "csrt" || name == "mil" || name == "tld" || name == "medianflow" || name == "atm";
-}
-
 std::unique_ptr<BoxTracker> make_box_tracker(const std::string& name) {
   if (name == "kcf") return std::make_unique<ModernTracker>([] { return cv::TrackerKCF::create(); });
   if (name == "csrt") return std::make_unique<ModernTracker>([] { return cv::TrackerCSRT::create(); });

@@ -28,10 +28,8 @@ class BoxTracker {
   virtual std::optional<std::array<double, 4>> update(const cv::Mat& bgr) = 0;
 };
 
-// Names: kcf, csrt, mil, tld, medianflow, atm. Throws std::invalid_argument
-// for another name.
+// Names: kcf, csrt, mil, tld, medianflow, atm (the kBoxTracker methods of
+// tracker/methods.h). Throws std::invalid_argument for another name.
 std::unique_ptr<BoxTracker> make_box_tracker(const std::string& name);
-
-bool is_box_tracker(const std::string& name);
 
 }  // namespace ldy::tracker

@@ -92,8 +92,6 @@ class ArucoDetector : public FiducialDetector {
 
 }  // namespace
 
-bool is_fiducial_method(const std::string& name) { return name == "apriltag" || name == "aruco"; }
-
 std::unique_ptr<FiducialDetector> make_fiducial_detector(const std::string& name, int threads) {
   if (name == "apriltag") return std::make_unique<AprilTagDetector>(threads);
   if (name == "aruco") return std::make_unique<ArucoDetector>();

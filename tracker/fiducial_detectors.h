@@ -27,7 +27,7 @@ class FiducialDetector {
   virtual std::optional<FiducialDetection> detect(const cv::Mat& bgr, int id) = 0;
 };
 
-bool is_fiducial_method(const std::string& name);  // apriltag, aruco
+// apriltag or aruco (the kFiducial methods of tracker/methods.h).
 std::unique_ptr<FiducialDetector> make_fiducial_detector(const std::string& name, int threads);
 
 }  // namespace ldy::tracker
