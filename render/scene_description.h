@@ -62,6 +62,12 @@ struct ExposureSpec {
   double vignetting = 0.0;          // share of the natural cos^4 falloff applied (0: none, 1: full)
 };
 
+enum class MarkerType {
+  kLanding,   // the landing marker (marker.md)
+  kAprilTag,  // AprilTag 36h11
+  kAruco,     // ArUco 4x4_50
+};
+
 struct MarkerPlacement {
   bool enabled = true;      // false renders the ground alone (for tests and negatives)
   double x_m = 0.0;         // sheet centre, world metres
@@ -69,7 +75,7 @@ struct MarkerPlacement {
   double yaw_deg = 0.0;     // sheet x axis, CCW from world +x
   double size_m = 1.0;      // sheet width W
   MarkerInks inks;
-  std::string type = "landing";  // landing (marker.md), apriltag (36h11) or aruco (4x4_50)
+  MarkerType type = MarkerType::kLanding;
   int tag_id = 0;                // for apriltag and aruco
   TagGrid tag;                   // the printed grid of a tag type (scenes/ fills it)
 };

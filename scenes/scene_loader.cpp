@@ -321,11 +321,12 @@ render::SceneDescription parse(const YAML::Node& root, const std::string& file, 
     m.y_m = s.number("y_m", 0.0, -1000.0, 1000.0);
     m.yaw_deg = s.number("yaw_deg", 0.0, -3600.0, 3600.0);
     m.size_m = s.number("size_m", 1.0, 0.05, 20.0);
-    m.type = s.option("type", "landing", {"landing", "apriltag", "aruco"});
+    const std::string type = s.option("type", "landing", {"landing", "apriltag", "aruco"});
+    m.type = type == "landing" ? MarkerType::kLanding : type == "apriltag" ? MarkerType::kAprilTag : MarkerType::kAruco;
     m.tag_id = s.integer("tag_id", 0, 0, 586);
-    if (m.type != "landing") {
+    if (m.type != MarkerType::kLanding) {
       try {
-        m.tag = make_tag_grid(m.type, m.tag_id);
+        m.tag = make_tag_grid(type, m.tag_id);
       } catch (const std::invalid_argument& e) {
         s.fail(s.node(), s.key_path("tag_id"), e.what());
       }
