@@ -11,9 +11,6 @@ namespace ldy::tracker {
 namespace {
 
 constexpr double kPi = 3.14159265358979323846;
-// A spoke is 0.015 W wide: 4.5 degrees at v1's radius; the slivers where a
-// spoke borders the wedge are shorter than this.
-constexpr double kMinSubProfileDeg = 2.5;
 
 double bilinear(const cv::Mat& gray, double x, double y) {
   x = std::clamp(x, 0.0, gray.cols - 1.0);
@@ -109,12 +106,13 @@ ProfileArc circular_profile(const cv::Mat& gray, double cx, double cy, double ra
   return arc;
 }
 
-ProfileResult profile_checker_v2(const cv::Mat& gray, const std::array<double, 4>& box) {
+ProfileResult profile_checker_v2(const cv::Mat& gray, const std::array<double, 4>& box,
+                                 const ProfileCheckerV2Params& p) {
   ProfileResult result;
   const double box_w = box[2] - box[0], box_h = box[3] - box[1];
-  if (!(box_w > 8 && box_h > 8) || gray.empty()) return result;
+  if (!(box_w > p.min_box_px && box_h > p.min_box_px) || gray.empty()) return result;
   // The box with a margin, so the outer disc's edge is inside the crop.
-  const double margin = 0.1 * std::max(box_w, box_h);
+  const double margin = p.crop_margin * std::max(box_w, box_h);
   const cv::Rect wanted(static_cast<int>(std::floor(box[0] - margin)), static_cast<int>(std::floor(box[1] - margin)),
                         static_cast<int>(std::ceil(box_w + 2 * margin)), static_cast<int>(std::ceil(box_h + 2 * margin)));
   const cv::Rect roi = wanted & cv::Rect(0, 0, gray.cols, gray.rows);
@@ -123,10 +121,11 @@ ProfileResult profile_checker_v2(const cv::Mat& gray, const std::array<double, 4
 
   // 1-2. Adaptive mean threshold, then opening and dilation.
   cv::Mat binary;
-  cv::adaptiveThreshold(crop, binary, 255, cv::ADAPTIVE_THRESH_MEAN_C, cv::THRESH_BINARY, odd_at_least_3(box_w / 4),
-                        -2.0);
+  cv::adaptiveThreshold(crop, binary, 255, cv::ADAPTIVE_THRESH_MEAN_C, cv::THRESH_BINARY,
+                        odd_at_least_3(box_w / p.threshold_block_divisor), p.threshold_offset);
   const cv::Mat kernel =
-      cv::getStructuringElement(cv::MORPH_ELLIPSE, cv::Size(odd_at_least_3(box_w / 50), odd_at_least_3(box_w / 50)));
+      cv::getStructuringElement(cv::MORPH_ELLIPSE, cv::Size(odd_at_least_3(box_w / p.kernel_divisor),
+                                                            odd_at_least_3(box_w / p.kernel_divisor)));
   cv::morphologyEx(binary, binary, cv::MORPH_OPEN, kernel);
   cv::dilate(binary, binary, kernel);
 
@@ -138,7 +137,7 @@ ProfileResult profile_checker_v2(const cv::Mat& gray, const std::array<double, 4
   int best = -1, best_area = 0;
   for (int i = 1; i < count; ++i)
     if (stats.at<int>(i, cv::CC_STAT_AREA) > best_area) best_area = stats.at<int>(i, cv::CC_STAT_AREA), best = i;
-  if (best < 0 || best_area < 0.1 * box_w * box_h) return result;
+  if (best < 0 || best_area < p.min_disc_area * box_w * box_h) return result;
   cv::Mat component = labels == best;
   std::vector<std::vector<cv::Point>> contours;
   cv::findContours(component, contours, cv::RETR_EXTERNAL, cv::CHAIN_APPROX_NONE);
@@ -157,17 +156,17 @@ ProfileResult profile_checker_v2(const cv::Mat& gray, const std::array<double, 4
   // Outline points near the disc's edge; once the direction is known, not
   // those in the wedge's sector, where the edge is the white sheet corner.
   auto refit = [&](const std::optional<double>& wedge_deg) {
-    for (int iteration = 0; iteration < 4; ++iteration) {
+    for (int iteration = 0; iteration < p.refit_iterations; ++iteration) {
       std::vector<cv::Point2d> band;
-      for (const cv::Point& p : outline) {
-        const double d = std::hypot(p.x - cx, p.y - cy);
-        if (!(d > 0.85 * radius && d < 1.15 * radius)) continue;
+      for (const cv::Point& q : outline) {
+        const double d = std::hypot(q.x - cx, q.y - cy);
+        if (!(d > p.edge_band_min * radius && d < p.edge_band_max * radius)) continue;
         if (wedge_deg) {
-          const double angle = std::atan2(-(p.y - cy), p.x - cx) * 180.0 / kPi;
+          const double angle = std::atan2(-(q.y - cy), q.x - cx) * 180.0 / kPi;
           double off = std::fmod(std::abs(angle - *wedge_deg), 360.0);
-          if (std::min(off, 360.0 - off) < 40.0) continue;
+          if (std::min(off, 360.0 - off) < p.wedge_sector_deg) continue;
         }
-        band.emplace_back(p.x, p.y);
+        band.emplace_back(q.x, q.y);
       }
       double fx, fy, fr;
       if (!fit_circle(band, fx, fy, fr)) break;
@@ -178,73 +177,77 @@ ProfileResult profile_checker_v2(const cv::Mat& gray, const std::array<double, 4
   for (int pass = 0; pass < 2; ++pass) {
     std::optional<double> wedge;
     if (pass == 1) {
-      if (!(arc.length_deg > 25.0 && arc.length_deg < 80.0)) break;
+      if (!(arc.length_deg > p.min_wedge_deg && arc.length_deg < p.max_wedge_deg)) break;
       wedge = arc.mid_deg;
     }
     refit(wedge);
-    if (!(radius > 0.2 * std::min(box_w, box_h) && radius < 0.6 * std::max(box_w, box_h))) return result;
+    if (!(radius > p.min_radius_of_box * std::min(box_w, box_h) && radius < p.max_radius_of_box * std::max(box_w, box_h)))
+      return result;
     result.center_px = {roi.x + cx, roi.y + cy};
-    result.marker_width_px = radius / 0.49;
+    result.marker_width_px = radius / p.disc_radius_w;
     // 4-6. The direction: the black arc of the profile at 0.4 W.
-    arc = circular_profile(gray, result.center_px[0], result.center_px[1], 0.4 * result.marker_width_px, true);
+    arc = circular_profile(gray, result.center_px[0], result.center_px[1], p.profile_radius_w * result.marker_width_px,
+                           true);
   }
   result.found = true;
   result.sub_profiles = arc.runs;
   // The wedge spans 45 degrees; the spokes are far shorter arcs.
-  if (arc.contrast > 20.0 && arc.length_deg > 25.0 && arc.length_deg < 80.0) {
+  if (arc.contrast > p.min_contrast && arc.length_deg > p.min_wedge_deg && arc.length_deg < p.max_wedge_deg) {
     result.direction_deg = arc.mid_deg;
-    result.direction_confidence = std::clamp(1.0 - std::abs(arc.length_deg - 45.0) / 35.0, 0.0, 1.0);
+    result.direction_confidence =
+        std::clamp(1.0 - std::abs(arc.length_deg - p.wedge_deg) / p.confidence_span_deg, 0.0, 1.0);
   }
   return result;
 }
 
-ProfileResult profile_checker_v1(const cv::Mat& gray, const std::array<double, 4>& box) {
+ProfileResult profile_checker_v1(const cv::Mat& gray, const std::array<double, 4>& box,
+                                 const ProfileCheckerV1Params& p) {
   ProfileResult result;
   const double box_w = box[2] - box[0], box_h = box[3] - box[1];
-  if (!(box_w > 8 && box_h > 8) || gray.empty()) return result;
+  if (!(box_w > p.min_box_px && box_h > p.min_box_px) || gray.empty()) return result;
   const double size = 0.5 * (box_w + box_h);
-  const double radius = 0.19 * size;  // inside the black ring (0.10 W .. 0.28 W) for any yaw
+  const double radius = p.radius_of_box * size;  // inside the black ring for any yaw
   const double bx = 0.5 * (box[0] + box[2]), by = 0.5 * (box[1] + box[3]);
   // Candidates on a grid around the box centre; keep the one whose profile
   // splits into 14 sub-profiles with the most even black sub-profiles.
-  const int steps = 8;
-  const double reach = 0.12 * size;
+  const int steps = p.grid_steps;
+  const double reach = p.reach_of_box * size;
   double best_score = -1e30;
   for (int j = -steps; j <= steps; ++j) {
     for (int i = -steps; i <= steps; ++i) {
       const double cx = bx + reach * i / steps, cy = by + reach * j / steps;
-      const ProfileArc arc = circular_profile(gray, cx, cy, radius, false, 360, kMinSubProfileDeg);
-      if (arc.runs != 14 || arc.contrast < 20.0) continue;
+      const ProfileArc arc = circular_profile(gray, cx, cy, radius, false, p.samples, p.min_sub_profile_deg);
+      if (arc.runs != p.sub_profiles || arc.contrast < p.min_contrast) continue;
       // 7 black sub-profiles of about 40 degrees, 6 spokes and the wedge.
       double sum = 0.0, sum2 = 0.0;
       int n = 0, spokes = 0, wedges = 0;
       for (const ProfileRun& run : arc.all_runs) {
         if (run.dark) {
           sum += run.length_deg, sum2 += run.length_deg * run.length_deg, ++n;
-        } else if (run.length_deg < 15.0) {
+        } else if (run.length_deg < p.max_spoke_deg) {
           ++spokes;
-        } else if (run.length_deg < 75.0) {
+        } else if (run.length_deg < p.max_wedge_deg) {
           ++wedges;
         }
       }
       const double mean = sum / n;
       const double spread = std::sqrt(std::max(0.0, sum2 / n - mean * mean));
-      if (spokes != 6 || wedges != 1 || spread > 10.0) continue;
-      const double score = -spread - 0.01 * std::hypot(i, j);
+      if (spokes != p.spokes || wedges != 1 || spread > p.max_spread_deg) continue;
+      const double score = -spread - p.distance_weight * std::hypot(i, j);
       if (score > best_score) {
         best_score = score;
         result.found = true;
         result.center_px = {cx, cy};
         result.sub_profiles = arc.runs;
         result.direction_deg = arc.mid_deg;
-        result.direction_confidence = std::clamp(1.0 - spread / 20.0, 0.0, 1.0);
+        result.direction_confidence = std::clamp(1.0 - spread / p.confidence_span_deg, 0.0, 1.0);
       }
     }
   }
   result.marker_width_px = size;
   if (!result.found) {
     result.center_px = {bx, by};
-    result.sub_profiles = circular_profile(gray, bx, by, radius, false, 360, kMinSubProfileDeg).runs;
+    result.sub_profiles = circular_profile(gray, bx, by, radius, false, p.samples, p.min_sub_profile_deg).runs;
   }
   return result;
 }
