@@ -49,7 +49,7 @@ ldy_test(test_render
   render/effects_test.cpp
   render/image_measure.cpp)
 ldy_test(test_scenes scenes/scene_loader_test.cpp)
-ldy_test(test_tools tools/cli_test.cpp tools/render_command_test.cpp tools/dataset_command_test.cpp
+ldy_test(test_tools tools/cli_test.cpp tools/options_check_test.cpp tools/render_command_test.cpp tools/dataset_command_test.cpp
          tools/stress_command_test.cpp tools/track_command_test.cpp tools/land_command_test.cpp)
 # ldy generate with an exact SIGKILL point, for the resume tests.
 add_executable(generate_until_killed tools/generate_until_killed.cpp)

@@ -11,11 +11,15 @@ namespace ldy::tools {
 
 namespace fs = std::filesystem;
 
+void EvalOptions::check() const {
+  if (predictions.empty()) throw std::invalid_argument("give at least one --pred file");
+  if (!names.empty() && names.size() != predictions.size())
+    throw std::invalid_argument("give one --name per --pred file, or none");
+}
+
 int run_eval(const EvalOptions& options) {
   try {
-    if (options.predictions.empty()) throw std::invalid_argument("give at least one --pred file");
-    if (!options.names.empty() && options.names.size() != options.predictions.size())
-      throw std::invalid_argument("give one --name per --pred file, or none");
+    options.check();
     const fs::path truth_path = fs::path(options.data_dir) / "groundtruth.jsonl";
     if (!fs::exists(truth_path)) throw std::runtime_error(truth_path.string() + ": not found (no ground truth)");
     const auto truth = annotations::read_records(truth_path.string());

@@ -14,6 +14,9 @@ struct EvalOptions {
   std::string out_dir;
   bool missing_as_miss = false;      // a frame without a prediction line counts as a miss
   bool quiet = false;
+
+  // Throws std::invalid_argument naming the first bad option.
+  void check() const;
 };
 
 int run_eval(const EvalOptions& options);

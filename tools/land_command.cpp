@@ -28,33 +28,37 @@ namespace fs = std::filesystem;
 
 namespace {
 
-void check(bool ok, const std::string& message) {
+void require(bool ok, const std::string& message) {
   if (!ok) throw std::invalid_argument(message);
 }
 
 }  // namespace
 
+void LandOptions::check() const {
+  require(runs >= 1 && runs <= 100000, "--runs must be from 1 to 100000");
+  require(threads >= 1 && threads <= kMaxThreads,
+        "--threads must be from 1 to " + std::to_string(kMaxThreads));
+  require(!start_altitude_m || (*start_altitude_m >= 2.0 && *start_altitude_m <= 500.0),
+        "--start-altitude-m must be from 2 to 500");
+  require(!wind_mps || (*wind_mps >= 0.0 && *wind_mps <= 20.0), "--wind-mps must be from 0 to 20");
+  require(!start_offset_m || (*start_offset_m >= 0.0 && *start_offset_m <= 100.0),
+        "--start-offset-m must be from 0 to 100");
+  require(!cover_at_m || (*cover_at_m > 0.0 && *cover_at_m <= 500.0),
+        "--cover-at-m must be above 0 and at most 500");
+  require(cover_s > 0.0 && cover_s <= 60.0, "--cover-s must be above 0 and at most 60");
+  require(max_time_s > 0.0 && max_time_s <= 3600.0, "--max-time-s must be above 0 and at most 3600");
+  require(latency == "model" || latency == "clock",
+        "--latency must be model or clock, not '" + latency + "'");
+}
+
 int run_land(const LandOptions& options) {
   landing::LandingOptions flight;
   std::vector<scenes::LoadedScene> scenes_per_run;
   try {
-    check(options.runs >= 1 && options.runs <= 100000, "--runs must be from 1 to 100000");
-    check(options.threads >= 1 && options.threads <= kMaxThreads,
-          "--threads must be from 1 to " + std::to_string(kMaxThreads));
-    check(!options.start_altitude_m || (*options.start_altitude_m >= 2.0 && *options.start_altitude_m <= 500.0),
-          "--start-altitude-m must be from 2 to 500");
-    check(!options.wind_mps || (*options.wind_mps >= 0.0 && *options.wind_mps <= 20.0), "--wind-mps must be from 0 to 20");
-    check(!options.start_offset_m || (*options.start_offset_m >= 0.0 && *options.start_offset_m <= 100.0),
-          "--start-offset-m must be from 0 to 100");
-    check(!options.cover_at_m || (*options.cover_at_m > 0.0 && *options.cover_at_m <= 500.0),
-          "--cover-at-m must be above 0 and at most 500");
-    check(options.cover_s > 0.0 && options.cover_s <= 60.0, "--cover-s must be above 0 and at most 60");
-    check(options.max_time_s > 0.0 && options.max_time_s <= 3600.0, "--max-time-s must be above 0 and at most 3600");
-    check(options.latency == "model" || options.latency == "clock",
-          "--latency must be model or clock, not '" + options.latency + "'");
-    check(!options.out_dir.empty(), "--out is required");
+    options.check();
+    require(!options.out_dir.empty(), "--out is required");
     std::error_code ec;
-    check(!(fs::exists(options.out_dir, ec) && (!fs::is_directory(options.out_dir, ec) || !fs::is_empty(options.out_dir, ec))),
+    require(!(fs::exists(options.out_dir, ec) && (!fs::is_directory(options.out_dir, ec) || !fs::is_empty(options.out_dir, ec))),
           options.out_dir + ": the output folder must be empty or absent");
     // Every run's scene first: a bad file fails before anything is flown.
     auto load_scene = [&](const scenes::LoadOptions& load) {
@@ -68,7 +72,7 @@ int run_land(const LandOptions& options) {
       load.seed = render::sequence_seed(base_seed, i);
       scenes::LoadedScene s = load_scene(load);
       render::SceneDescription& d = s.description;
-      check(d.marker.enabled, s.source_path + ": marker.enabled is false: there is nothing to land on");
+      require(d.marker.enabled, s.source_path + ": marker.enabled is false: there is nothing to land on");
       if (options.start_altitude_m) d.trajectory.start_altitude_m = *options.start_altitude_m;
       if (options.wind_mps) d.wind.mean_mps = *options.wind_mps;
       if (options.start_offset_m) {

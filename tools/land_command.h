@@ -28,6 +28,9 @@ struct LandOptions {
   int threads = 2;
   std::string command_line;              // quoted in the report
   bool quiet = false;
+
+  // Throws std::invalid_argument naming the first bad option.
+  void check() const;
 };
 
 // Returns the exit status: 0 when every run landed, 3 when any did not

@@ -40,7 +40,20 @@ bool folder_has_entries(const fs::path& dir) {
 
 }  // namespace
 
+void RenderOptions::check() const {
+  if (stride < 1 || first_frame < 0 || (frames && *frames < 1))
+    throw std::invalid_argument("--frames and --stride must be >= 1, --first >= 0");
+  if (threads < 0 || threads > kMaxThreads)
+    throw std::invalid_argument("--threads must be from 0 (all cores) to " + std::to_string(kMaxThreads));
+}
+
 int run_render(const RenderOptions& options) {
+  try {
+    options.check();
+  } catch (const std::invalid_argument& e) {
+    std::fprintf(stderr, "ldy render: %s\n", e.what());
+    return 2;
+  }
   scenes::LoadOptions load_options;
   load_options.seed = options.seed;
   scenes::LoadedScene loaded;
@@ -50,10 +63,6 @@ int run_render(const RenderOptions& options) {
                  : scenes::load_scene_file(options.scene_path, load_options);
   } catch (const std::exception& e) {
     std::fprintf(stderr, "ldy render: %s\n", e.what());
-    return 2;
-  }
-  if (options.stride < 1 || options.first_frame < 0 || (options.frames && *options.frames < 1)) {
-    std::fprintf(stderr, "ldy render: --frames and --stride must be >= 1, --first >= 0\n");
     return 2;
   }
   const render::SceneDescription& scene = loaded.description;
@@ -69,10 +78,6 @@ int run_render(const RenderOptions& options) {
     return 2;
   }
 
-  if (options.threads < 0 || options.threads > kMaxThreads) {
-    std::fprintf(stderr, "ldy render: --threads must be from 0 (all cores) to %d\n", kMaxThreads);
-    return 2;
-  }
   const fs::path out(options.out_dir);
   if (folder_has_entries(out) && !options.overwrite) {
     std::fprintf(stderr, "ldy render: %s is not empty (use --overwrite to render into it)\n",

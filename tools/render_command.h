@@ -19,6 +19,9 @@ struct RenderOptions {
   bool overwrite = false;           // allow a non-empty output folder
   std::string video_path;           // also write the frames as an MP4 (OpenCV VideoWriter)
   bool quiet = false;
+
+  // Throws std::invalid_argument naming the first bad option.
+  void check() const;
 };
 
 // Returns a process exit code; on error prints it and leaves no output behind.

@@ -140,10 +140,17 @@ bool method_runs_on(const std::string& method, const std::string& marker) {
 
 }  // namespace
 
+void StressOptions::check() const {
+  if (out_dir.empty()) throw std::invalid_argument("--out is required");
+  if (frames < 2) throw std::invalid_argument("--frames must be at least 2");
+  for (const std::string& method : methods)
+    if (!tracker::find_method(method))
+      throw std::invalid_argument("--methods: '" + method + "' is not one of " + tracker::method_names());
+}
+
 int run_stress(const StressOptions& options) {
   try {
-    if (options.out_dir.empty()) throw std::invalid_argument("--out is required");
-    if (options.frames < 2) throw std::invalid_argument("--frames must be at least 2");
+    options.check();
     const auto sweeps = make_sweeps(options);
     const fs::path out(options.out_dir);
     fs::create_directories(out);

@@ -23,6 +23,9 @@ struct StressOptions {
   bool quick = false;       // two points per sweep (tests)
   bool realtime = false;    // also run each method in real time (ldy track --realtime), reported as <method>-rt
   bool quiet = false;
+
+  // Throws std::invalid_argument naming the first bad option.
+  void check() const;
 };
 
 int run_stress(const StressOptions& options);

@@ -49,24 +49,26 @@ std::string truth_summary_text(const evaluation::TrackSummary& summary) {
   return out + std::to_string(summary.false_outputs()) + " false outputs";
 }
 
+void TrackOptions::check() const {
+  const tracker::MethodInfo* info = tracker::find_method(method);
+  if (!info) throw std::invalid_argument("--method must be one of " + tracker::method_names() + "; not '" + method + "'");
+  if (threads < 1 || threads > kMaxThreads)
+    throw std::invalid_argument("--threads must be from 1 to " + std::to_string(kMaxThreads));
+  if (!(fps > 0.0 && fps <= 10000.0))  // NaN and inf fail too (inf made every time_s 0)
+    throw std::invalid_argument("--fps must be a frame rate above 0 and at most 10000");
+  if (!(slowdown > 0.0 && slowdown <= 1000.0)) throw std::invalid_argument("--slowdown must be in (0, 1000]");
+  if (latency != "clock" && latency != "model")
+    throw std::invalid_argument("--latency must be clock or model, not '" + latency + "'");
+  if (latency == "model" && info->family != tracker::MethodFamily::kLdy)
+    throw std::invalid_argument("--latency model: the cost model covers the ldy methods only, not " + method);
+}
+
 int run_track(const TrackOptions& options, evaluation::TrackSummary* summary_out) {
   try {
+    options.check();
     const tracker::MethodInfo* method = tracker::find_method(options.method);
-    if (!method)
-      throw std::invalid_argument("--method must be one of " + tracker::method_names() + "; not '" + options.method +
-                                  "'");
     const bool ldy_method = method->family == tracker::MethodFamily::kLdy;
-    if (options.threads < 1 || options.threads > kMaxThreads)
-      throw std::invalid_argument("--threads must be from 1 to " + std::to_string(kMaxThreads));
-    if (!(options.fps > 0.0 && options.fps <= 10000.0))  // NaN and inf fail too (inf made every time_s 0)
-      throw std::invalid_argument("--fps must be a frame rate above 0 and at most 10000");
-    if (!(options.slowdown > 0.0 && options.slowdown <= 1000.0))
-      throw std::invalid_argument("--slowdown must be in (0, 1000]");
-    if (options.latency != "clock" && options.latency != "model")
-      throw std::invalid_argument("--latency must be clock or model, not '" + options.latency + "'");
     const bool latency_model = options.latency == "model";
-    if (latency_model && !ldy_method)
-      throw std::invalid_argument("--latency model: the cost model covers the ldy methods only, not " + options.method);
     const tracker::TrackerCostTable cost_table;
     cv::setNumThreads(options.threads);
     auto source = tracker::open_frame_source(options.input, options.fps);

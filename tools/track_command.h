@@ -29,6 +29,9 @@ struct TrackOptions {
   // are skipped on any machine, at any load).
   std::string latency = "clock";
   bool quiet = false;
+
+  // Throws std::invalid_argument naming the first bad option.
+  void check() const;
 };
 
 // The model file the tracker uses when none is given.
