@@ -89,7 +89,8 @@ std::vector<Prediction> perturbed_predictions(const std::vector<annotations::Fra
 TEST(Eval, ABoxMatchesAtItsIouExactlyAndTheTrackSummaryAgrees) {
   const auto truth = truth_frames();
   const auto predictions = perturbed_predictions(truth);
-  const GroupMetrics& all = evaluate("perturbed", truth, predictions, false, "p.jsonl").groups.at("all");
+  const MethodMetrics m = evaluate("perturbed", truth, predictions, false, "p.jsonl");
+  const GroupMetrics& all = m.groups.at("all");
   EXPECT_EQ(all.true_positives[threshold_index(0.6)], 7);
   EXPECT_EQ(all.true_positives[threshold_index(0.7)], 3);
   EXPECT_EQ(all.outputs_without_marker, 1);
