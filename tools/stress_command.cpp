@@ -12,7 +12,7 @@
 
 #include "annotations/atomic_file.h"
 #include "evaluation/metrics.h"
-#include "evaluation/plot.h"
+#include "evaluation/stress_report.h"
 #include "tools/render_command.h"
 #include "tools/track_command.h"
 
@@ -39,13 +39,6 @@ struct Sweep {
   std::vector<Point> points;
 };
 
-std::string fixed(double v, int digits) {
-  std::ostringstream s;
-  s.setf(std::ios::fixed);
-  s.precision(digits);
-  s << v;
-  return s.str();
-}
 
 std::vector<Sweep> make_sweeps(const StressOptions& o) {
   std::vector<Sweep> sweeps;
@@ -60,21 +53,21 @@ std::vector<Sweep> make_sweeps(const StressOptions& o) {
       for (double a : keep({10, 20, 30, 40, 50, 60, 70, 80, 90, 100, 110, 120}))
         for (const char* marker : {"landing", "apriltag", "aruco"}) {
           Point p;
-          p.value = a, p.altitude_m = a, p.marker = marker, p.label = fixed(a, 0) + "m-" + marker;
+          p.value = a, p.altitude_m = a, p.marker = marker, p.label = evaluation::format_fixed(a, 0) + "m-" + marker;
           s.points.push_back(p);
         }
     } else if (name == "fog") {
       s.unit = "m visibility (0: clear)";
       for (double v : keep({0, 2000, 1000, 500, 250, 125})) {
         Point p;
-        p.value = v, p.fog_m = v, p.altitude_m = 30, p.label = fixed(v, 0) + "m";
+        p.value = v, p.fog_m = v, p.altitude_m = 30, p.label = evaluation::format_fixed(v, 0) + "m";
         s.points.push_back(p);
       }
     } else if (name == "wind") {
       s.unit = "m/s";
       for (double v : keep({0, 3, 6, 9})) {
         Point p;
-        p.value = v, p.wind_mps = v, p.label = fixed(v, 0) + "mps";
+        p.value = v, p.wind_mps = v, p.label = evaluation::format_fixed(v, 0) + "mps";
         s.points.push_back(p);
       }
     } else if (name == "sun") {
@@ -89,14 +82,14 @@ std::vector<Sweep> make_sweeps(const StressOptions& o) {
       s.unit = "s";
       for (double v : keep({1.0 / 1000, 1.0 / 250, 1.0 / 60, 1.0 / 30, 1.0 / 15})) {
         Point p;
-        p.value = v, p.shutter_s = v, p.wind_mps = 4, p.label = "1_" + fixed(1.0 / v, 0);
+        p.value = v, p.shutter_s = v, p.wind_mps = 4, p.label = "1_" + evaluation::format_fixed(1.0 / v, 0);
         s.points.push_back(p);
       }
     } else if (name == "distractors") {
       s.unit = "targets";
       for (double v : keep({0, 2, 4, 8})) {
         Point p;
-        p.value = v, p.distractors = static_cast<int>(v), p.label = fixed(v, 0);
+        p.value = v, p.distractors = static_cast<int>(v), p.label = evaluation::format_fixed(v, 0);
         s.points.push_back(p);
       }
     } else {
@@ -158,15 +151,11 @@ int run_stress(const StressOptions& options) {
                    {"ground", options.ground},
                    {"frames_per_point", options.frames},
                    {"sweeps", json::object()}};
-    std::string md = "# ldy stress\n\nEach point: " + std::to_string(options.frames) +
-                     " frames of a slow descent (1.5 m/s) at 30 fps over " + options.ground + ", seed " +
-                     std::to_string(options.seed) +
-                     "; every method on the same frames. Recall: output box with IoU >= 0.5; CLE: mean centre "
-                     "error (px) on frames with an output.\n";
+    std::string md = evaluation::stress_report_header(options.frames, options.ground, options.seed);
     for (const Sweep& sweep : sweeps) {
-      // method -> value -> (recall, cle, sun elevation)
-      std::map<std::string, std::map<double, std::pair<double, double>>> results;
-      std::map<double, double> sun_elevation;
+      evaluation::StressSweep sweep_results{sweep.name, sweep.unit, {}, {}};
+      auto& results = sweep_results.results;
+      auto& sun_elevation = sweep_results.sun_elevation;
       for (const Point& p : sweep.points) {
         const fs::path dir = out / "sweeps" / sweep.name / p.label;
         fs::create_directories(dir);
@@ -201,71 +190,7 @@ int run_stress(const StressOptions& options) {
         }
         if (!options.quiet) std::printf("ldy stress: %s %s done\n", sweep.name.c_str(), p.label.c_str());
       }
-      // Tables, JSON, plots.
-      std::vector<double> values;
-      for (const auto& [_, by_value] : results)
-        for (const auto& [v, __] : by_value)
-          if (std::find(values.begin(), values.end(), v) == values.end()) values.push_back(v);
-      std::sort(values.begin(), values.end());
-      auto column = [&](double v) {
-        if (sweep.name == "sun") return (sun_elevation.count(v) ? fixed(sun_elevation[v], 1) : "?") + "°";
-        if (sweep.name == "shutter") return "1/" + fixed(1.0 / v, 0);
-        if (sweep.name == "fog" && v == 0) return std::string("clear");
-        return fixed(v, 0);
-      };
-      md += "\n## " + sweep.name + " (" + sweep.unit + ")\n\n| method |";
-      for (double v : values) md += " " + column(v) + " |";
-      md += "\n|---|";
-      for (size_t i = 0; i < values.size(); ++i) md += "---|";
-      md += "\n";
-      evaluation::LinePlot recall_plot{"Recall (IoU > 0.5) along the " + sweep.name + " sweep", sweep.name + " (" + sweep.unit + ")",
-                                       "recall", {}, values.front(), values.back(), 0, 1};
-      evaluation::LinePlot cle_plot{"Mean centre error along the " + sweep.name + " sweep", sweep.name + " (" + sweep.unit + ")",
-                                    "mean CLE (px)", {}, values.front(), values.back(), 0, 1};
-      if (sweep.name == "sun") {
-        recall_plot.x_label = cle_plot.x_label = "point (sun elevation in the table)";
-      }
-      json sweep_json = json::object();
-      for (const auto& [method, by_value] : results) {
-        md += "| " + method + " |";
-        evaluation::Series r{method, {}, {}}, c{method, {}, {}};
-        for (double v : values) {
-          const auto it = by_value.find(v);
-          if (it == by_value.end()) {
-            md += " |";
-            continue;
-          }
-          const auto [recall, cle] = it->second;
-          md += " " + fixed(recall, 2) + " / " + (std::isfinite(cle) ? fixed(cle, 1) : std::string("–")) + " |";
-          r.x.push_back(v), r.y.push_back(recall);
-          c.x.push_back(v), c.y.push_back(cle);
-          if (std::isfinite(cle)) cle_plot.y_max = std::max(cle_plot.y_max, std::min(1.1 * cle, 200.0));
-          sweep_json[method].push_back({{"value", v}, {"recall", recall}, {"cle_px", std::isfinite(cle) ? json(cle) : json(nullptr)}});
-        }
-        md += "\n";
-        recall_plot.series.push_back(r);
-        cle_plot.series.push_back(c);
-      }
-      md += "\nCells: recall / mean CLE (px).\n";
-      if (sweep.name == "altitude") {
-        md += "\nBreaking points: the lowest altitude where recall falls below 0.9 and below 0.5 (– : never, up to " +
-              fixed(values.back(), 0) + " m).\n\n| method | recall < 0.9 | recall < 0.5 | highest altitude found (recall ≥ 0.5) | its CLE (px) |\n|---|---|---|---|---|\n";
-        for (const auto& [method, by_value] : results) {
-          std::string below90 = "–", below50 = "–", highest = "–", highest_cle = "–";
-          for (const auto& [v, rc] : by_value) {
-            if (rc.first < 0.9 && below90 == "–") below90 = fixed(v, 0) + " m";
-            if (rc.first < 0.5 && below50 == "–") below50 = fixed(v, 0) + " m";
-            if (rc.first >= 0.5) highest = fixed(v, 0) + " m", highest_cle = std::isfinite(rc.second) ? fixed(rc.second, 2) : "–";
-          }
-          md += "| " + method + " | " + below90 + " | " + below50 + " | " + highest + " | " + highest_cle + " |\n";
-          report["breaking_points"][method] = {{"recall_below_0.9", below90}, {"recall_below_0.5", below50},
-                                               {"highest_found", highest}};
-        }
-      }
-      md += "\n![recall](" + sweep.name + "_recall.png)\n![CLE](" + sweep.name + "_cle.png)\n";
-      evaluation::write_plot(recall_plot, (out / (sweep.name + "_recall.png")).string());
-      evaluation::write_plot(cle_plot, (out / (sweep.name + "_cle.png")).string());
-      report["sweeps"][sweep.name] = sweep_json;
+      evaluation::add_stress_sweep(sweep_results, options.out_dir, md, report);
     }
     annotations::write_text_atomically((out / "stress.json").string(), report.dump(2) + "\n");
     annotations::write_text_atomically((out / "stress.md").string(), md);
