@@ -20,6 +20,11 @@ void EvalOptions::check() const {
 int run_eval(const EvalOptions& options) {
   try {
     options.check();
+  } catch (const std::invalid_argument& e) {
+    std::fprintf(stderr, "ldy eval: error: %s\n", e.what());
+    return 2;
+  }
+  try {
     const fs::path truth_path = fs::path(options.data_dir) / "groundtruth.jsonl";
     if (!fs::exists(truth_path)) throw std::runtime_error(truth_path.string() + ": not found (no ground truth)");
     const auto truth = annotations::read_records(truth_path.string());

@@ -142,9 +142,15 @@ void StressOptions::check() const {
 }
 
 int run_stress(const StressOptions& options) {
+  std::vector<Sweep> sweeps;
   try {
     options.check();
-    const auto sweeps = make_sweeps(options);
+    sweeps = make_sweeps(options);
+  } catch (const std::invalid_argument& e) {
+    std::fprintf(stderr, "ldy stress: error: %s\n", e.what());
+    return 2;
+  }
+  try {
     const fs::path out(options.out_dir);
     fs::create_directories(out);
     json report = {{"seed", options.seed},

@@ -66,6 +66,11 @@ void TrackOptions::check() const {
 int run_track(const TrackOptions& options, evaluation::TrackSummary* summary_out) {
   try {
     options.check();
+  } catch (const std::invalid_argument& e) {
+    std::fprintf(stderr, "ldy track: error: %s\n", e.what());
+    return 2;
+  }
+  try {
     const tracker::MethodInfo* method = tracker::find_method(options.method);
     const bool ldy_method = method->family == tracker::MethodFamily::kLdy;
     const bool latency_model = options.latency == "model";

@@ -62,7 +62,7 @@ TEST(Stress, AnUnknownSweepIsAnError) {
   o.out_dir = ldy::testing::fresh_path("stress_bad").string();
   o.sweeps = {"altitude", "rain"};
   o.quiet = true;
-  EXPECT_EQ(run_stress(o), 1);
+  EXPECT_EQ(run_stress(o), 2);  // refused before anything is rendered
 }
 
 }  // namespace

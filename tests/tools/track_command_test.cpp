@@ -115,11 +115,11 @@ TEST(TrackCommand, RealtimeSkipsFramesWhenTheTrackerIsSlowerThanTheClock) {
   }
   EXPECT_EQ(skipped_lines, realtime.skipped);
   track.slowdown = 0;
-  EXPECT_EQ(run_track(track), 1);  // --slowdown must be positive
+  EXPECT_EQ(run_track(track), 2);  // --slowdown must be positive: refused
   track.slowdown = 1;
   for (double fps : {0.0, -30.0, std::numeric_limits<double>::infinity(), std::numeric_limits<double>::quiet_NaN()}) {
     track.fps = fps;
-    EXPECT_EQ(run_track(track), 1) << fps;
+    EXPECT_EQ(run_track(track), 2) << fps;
   }
 }
 
@@ -153,10 +153,10 @@ TEST(TrackCommand, ModelledLatencySkipsTheSameFramesEveryRun) {
   EXPECT_EQ(states("b.jsonl"), first);
   EXPECT_NE(first.find("skipped"), std::string::npos);
   track.latency = "wall";
-  EXPECT_EQ(run_track(track), 1);  // clock or model only
+  EXPECT_EQ(run_track(track), 2);  // clock or model only
   track.latency = "model";
   track.method = "csrt";
-  EXPECT_EQ(run_track(track), 1);  // the model covers the ldy methods only
+  EXPECT_EQ(run_track(track), 2);  // the model covers the ldy methods only
 }
 
 }  // namespace
