@@ -6,10 +6,11 @@
 #
 #   bash scripts/sanitize.sh [--ci] [ctest options...]
 #
-# --ci leaves out the tests that take over five minutes each under the
-# sanitizers on a 2-core machine (listed below, measured in
-# docs/reliability.md), so that .ci/run stays inside its time limit; the full
-# run, without --ci, runs them all.
+# --ci leaves out the tests that take five minutes or more each under the
+# sanitizers on a 2-core machine, and four of 100-250 s whose time goes to
+# Slurm's daemons or Python's readers rather than to ldy's code (listed
+# below, measured in docs/reliability.md), so that .ci/run stays inside its
+# time limit; the full run, without --ci, runs them all.
 #
 # Leak reports inside system libraries that ldy cannot free (OpenCV's and
 # FFmpeg's plugin loaders, fontconfig) would be suppressed by
@@ -22,7 +23,9 @@ if [ "${1:-}" = --ci ]; then
   shift
   slowest='^(Landing\.(AShortCalmLanding|AMarkerCoveredForASecond|TheSameSeedFliesTheSameTrajectory)'
   slowest+='|tools\.kill_resume|Training\.LossFallsAndTheMarkerIsFoundOnHeldOutFrames'
-  slowest+='|Sequences/TrackedSequence\.MeetsTheShippedModelsFigures/far)'
+  slowest+='|Sequences/TrackedSequence\.MeetsTheShippedModelsFigures/far|cluster\.slurm'
+  slowest+='|Formats\.(TorchvisionVocDetectionReadsEveryMainSet|CocoIdsAreTheSameInEverySplitFile'
+  slowest+='|ExactGroundTruthScoresCocoApOneOnEveryShippedPreset))'
   exclude=(-E "$slowest")
 fi
 cmake -S . -B build-asan -DLDY_SANITIZE=address,undefined -DLDY_BUILD_BENCHMARKS=OFF >/dev/null
