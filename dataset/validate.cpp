@@ -21,22 +21,17 @@ using nlohmann::json;
 
 namespace {
 
-class Defects {
- public:
-  explicit Defects(std::vector<Defect>& list) : list_(list) {}
-  void add(DefectKind kind, const std::string& where, const std::string& what) { list_.push_back({kind, where, what}); }
-  bool empty() const { return list_.empty(); }
-
- private:
-  std::vector<Defect>& list_;
-};
+// Appends one defect to the list.
+void add(std::vector<Defect>& defects, DefectKind kind, const std::string& where, const std::string& what) {
+  defects.push_back({kind, where, what});
+}
 
 // A dataset's manifest.json against its ground truth: present, valid JSON,
 // and counting the images it has, in all and per sequence.
 void check_manifest(const fs::path& path, size_t lines, const std::map<std::string, size_t>& lines_per_sequence,
-                    Defects& defects) {
+                    std::vector<Defect>& defects) {
   const std::string where = path.string();
-  auto defect = [&](const std::string& what) { defects.add(DefectKind::kBadManifest, where, what); };
+  auto defect = [&](const std::string& what) { add(defects, DefectKind::kBadManifest, where, what); };
   std::ifstream in(path);
   if (!in) return defect("missing (every ldy dataset with groundtruth.jsonl has one)");
   json manifest;
@@ -74,9 +69,9 @@ void check_manifest(const fs::path& path, size_t lines, const std::map<std::stri
 ValidationReport validate(const std::string& dir_text) {
   const fs::path dir(dir_text);
   ValidationReport report;
-  Defects defects(report.defects);
+  std::vector<Defect>& defects = report.defects;
   for (const char* folder : {"JPEGImages", "Annotations"})
-    if (!fs::is_directory(dir / folder)) defects.add(DefectKind::kMissingFolder, (dir / folder).string(), "missing folder");
+    if (!fs::is_directory(dir / folder)) add(defects, DefectKind::kMissingFolder, (dir / folder).string(), "missing folder");
   std::map<std::string, fs::path> images, annotations_by_id;
   if (defects.empty()) {
     for (const auto& e : fs::directory_iterator(dir / "JPEGImages"))
@@ -88,15 +83,15 @@ ValidationReport validate(const std::string& dir_text) {
   report.annotations = annotations_by_id.size();
   for (const auto& [id, path] : images)
     if (!annotations_by_id.count(id))
-      defects.add(DefectKind::kImageWithoutAnnotation, path.string(), "image has no annotation");
+      add(defects, DefectKind::kImageWithoutAnnotation, path.string(), "image has no annotation");
   std::map<std::string, annotations::VocAnnotation> vocs;
   for (const auto& [id, path] : annotations_by_id) {
-    if (!images.count(id)) defects.add(DefectKind::kAnnotationWithoutImage, path.string(), "annotation has no image");
+    if (!images.count(id)) add(defects, DefectKind::kAnnotationWithoutImage, path.string(), "annotation has no image");
     annotations::VocAnnotation a;
     try {
       a = annotations::read_voc(path.string());
     } catch (const std::exception& e) {
-      defects.add(DefectKind::kBadAnnotation, "", e.what());  // the message names file, line and field
+      add(defects, DefectKind::kBadAnnotation, "", e.what());  // the message names file, line and field
       continue;
     }
     vocs[id] = a;
@@ -104,11 +99,11 @@ ValidationReport validate(const std::string& dir_text) {
       const std::string image = images[id].string();
       auto input = OIIO::ImageInput::open(image);
       if (!input) {
-        defects.add(DefectKind::kBadImage, image, "unreadable image");
+        add(defects, DefectKind::kBadImage, image, "unreadable image");
       } else if (const auto why = annotations::image_truncation(image)) {
-        defects.add(DefectKind::kBadImage, image, *why);
+        add(defects, DefectKind::kBadImage, image, *why);
       } else if (input->spec().width != a.width || input->spec().height != a.height) {
-        defects.add(DefectKind::kSizeMismatch, path.string(),
+        add(defects, DefectKind::kSizeMismatch, path.string(),
                     "size " + std::to_string(a.width) + "x" + std::to_string(a.height) + " but the image is " +
                         std::to_string(input->spec().width) + "x" + std::to_string(input->spec().height));
       }
@@ -119,10 +114,10 @@ ValidationReport validate(const std::string& dir_text) {
       const std::string box = "[" + std::to_string(b.xmin) + ", " + std::to_string(b.ymin) + ", " +
                               std::to_string(b.xmax) + ", " + std::to_string(b.ymax) + "]";
       if (b.xmin > b.xmax || b.ymin > b.ymax)
-        defects.add(DefectKind::kBadBox, path.string(),
+        add(defects, DefectKind::kBadBox, path.string(),
                     "object '" + o.name + "' box " + box + " has " + (b.xmin > b.xmax ? "xmin > xmax" : "ymin > ymax"));
       else if (b.xmin < 1 || b.ymin < 1 || b.xmax > a.width || b.ymax > a.height)
-        defects.add(DefectKind::kBadBox, path.string(),
+        add(defects, DefectKind::kBadBox, path.string(),
                     "object '" + o.name + "' box " + box + " is not inside the " + std::to_string(a.width) + "x" +
                         std::to_string(a.height) + " image");
     }
@@ -135,12 +130,12 @@ ValidationReport validate(const std::string& dir_text) {
       for (const auto& [id, n] : read_id_list(e.path().string())) {
         list_members[e.path().stem().string()].insert(id);
         if (!images.count(id) || !annotations_by_id.count(id))
-          defects.add(DefectKind::kBadListEntry, e.path().string() + ":" + std::to_string(n),
+          add(defects, DefectKind::kBadListEntry, e.path().string() + ":" + std::to_string(n),
                       "'" + id + "' has no image or annotation");
       }
     }
   } else {
-    defects.add(DefectKind::kMissingFolder, (dir / "ImageSets" / "Main").string(), "missing folder");
+    add(defects, DefectKind::kMissingFolder, (dir / "ImageSets" / "Main").string(), "missing folder");
   }
   // Our ground truth, where present: centres inside boxes, sequences not split.
   if (fs::exists(dir / "groundtruth.jsonl")) {
@@ -148,7 +143,7 @@ ValidationReport validate(const std::string& dir_text) {
     try {
       records = annotations::read_records((dir / "groundtruth.jsonl").string());
     } catch (const std::exception& e) {
-      defects.add(DefectKind::kBadGroundTruth, "", e.what());  // the message names file, line and field
+      add(defects, DefectKind::kBadGroundTruth, "", e.what());  // the message names file, line and field
     }
     std::map<std::string, std::string> sequence_of;
     std::map<std::string, size_t> line_of;  // image id -> its line, 1-based
@@ -157,9 +152,9 @@ ValidationReport validate(const std::string& dir_text) {
       const auto& r = records[i];
       const std::string id = image_id(r.image);
       const std::string where = (dir / "groundtruth.jsonl").string() + ":" + std::to_string(i + 1);
-      if (!images.count(id)) defects.add(DefectKind::kBadGroundTruth, where, "'" + r.image + "' is not in JPEGImages");
+      if (!images.count(id)) add(defects, DefectKind::kBadGroundTruth, where, "'" + r.image + "' is not in JPEGImages");
       if (line_of.count(id))
-        defects.add(DefectKind::kBadGroundTruth, where,
+        add(defects, DefectKind::kBadGroundTruth, where,
                     "'" + r.image + "' is also on line " + std::to_string(line_of[id]));
       else
         line_of[id] = i + 1;
@@ -168,7 +163,7 @@ ValidationReport validate(const std::string& dir_text) {
       if (vocs.count(id)) {
         const size_t expected = annotations::voc_from_record(r, "").objects.size();
         if (vocs[id].objects.size() != expected)
-          defects.add(DefectKind::kBadGroundTruth, annotations_by_id[id].string(),
+          add(defects, DefectKind::kBadGroundTruth, annotations_by_id[id].string(),
                       std::to_string(vocs[id].objects.size()) + " objects, but " + where + " gives " +
                           std::to_string(expected));
       }
@@ -180,14 +175,14 @@ ValidationReport validate(const std::string& dir_text) {
         const auto& c = *r.center_px;
         const auto& b = *r.bbox_px;
         if (r.visible_fraction >= 1.0 && (c[0] < b[0] || c[0] > b[2] || c[1] < b[1] || c[1] > b[3]))
-          defects.add(DefectKind::kBadGroundTruth, where,
+          add(defects, DefectKind::kBadGroundTruth, where,
                       "center_px (" + std::to_string(c[0]) + ", " + std::to_string(c[1]) + ") lies outside bbox_px");
       }
     }
     if (!records.empty())
       for (const auto& [id, path] : images)
         if (!line_of.count(id))
-          defects.add(DefectKind::kBadGroundTruth, path.string(), "image has no line in groundtruth.jsonl");
+          add(defects, DefectKind::kBadGroundTruth, path.string(), "image has no line in groundtruth.jsonl");
     check_manifest(dir / "manifest.json", records.size(), lines_per_sequence, defects);
     for (const auto& [a, b] : {std::pair<const char*, const char*>{"train", "test"}, {"train", "val"},
                                {"val", "test"}, {"fold1_train", "fold1_test"}, {"fold2_train", "fold2_test"}}) {
@@ -198,7 +193,7 @@ ValidationReport validate(const std::string& dir_text) {
       for (const auto& id : list_members[b])
         if (sequence_of.count(id) && seqs_a.count(sequence_of[id])) leaked.insert(sequence_of[id]);
       for (const auto& s : leaked)
-        defects.add(DefectKind::kSequenceInTwoSplits, "", "sequence " + s + " is in both " + a + " and " + b);
+        add(defects, DefectKind::kSequenceInTwoSplits, "", "sequence " + s + " is in both " + a + " and " + b);
     }
   }
   for (const auto& [name, members] : list_members) report.images_per_list[name] = members.size();
