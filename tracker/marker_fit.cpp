@@ -286,6 +286,44 @@ double radial_score(const Level& level, double cx, double cy, double s, bool fin
   return bright - dark;
 }
 
+// Step 1 of the fit: around the box centre, the centre and sheet width whose
+// radial profile has the best contrast on a 7 x 7 grid at 5 or more scales,
+// refined on a grid a quarter as coarse where that contrast reaches
+// `min_contrast`; returns the first grid's best contrast.
+double search_centre_scale(const Level& search, const std::array<double, 4>& box, double min_contrast, Pose* pose) {
+  const double bw = box[2] - box[0], bh = box[3] - box[1];
+  const double side = 0.5 * (bw + bh);
+  const double bcx = 0.5 * (box[0] + box[2]), bcy = 0.5 * (box[1] + box[3]);
+  double best = -1e30;
+  // Sheet widths from 0.7 of the box's shorter side (a square sheet turned
+  // by 45 degrees fills 1.41 of its width) to its longer side: the network's
+  // box can be far off in one direction (30 px tall for a 14 px marker).
+  const double smallest = 0.7 * std::min(bw, bh), largest = 1.02 * std::max(bw, bh);
+  const int scales = std::max(5, static_cast<int>(std::ceil(std::log(largest / smallest) / std::log(1.1))) + 1);
+  for (int k = 0; k < scales; ++k) {
+    const double width = smallest * std::pow(largest / smallest, k / (scales - 1.0));
+    for (int j = -3; j <= 3; ++j)
+      for (int i = -3; i <= 3; ++i) {
+        const double cx = bcx + 0.08 * i * side, cy = bcy + 0.08 * j * side;
+        const double score = radial_score(search, cx, cy, width, false);
+        if (score > best) best = score, pose->cx = cx, pose->cy = cy, pose->s = width;
+      }
+  }
+  if (!(best >= min_contrast)) return best;
+  // A finer grid around the best: a quarter of the step, and the scale.
+  const Pose around = *pose;
+  const double coarse_best = best;
+  best = -1e30;
+  for (double scale : {0.96, 1.0, 1.04})
+    for (int j = -3; j <= 3; ++j)
+      for (int i = -3; i <= 3; ++i) {
+        const double cx = around.cx + 0.02 * i * side, cy = around.cy + 0.02 * j * side;
+        const double score = radial_score(search, cx, cy, scale * around.s, true);
+        if (score > best) best = score, pose->cx = cx, pose->cy = cy, pose->s = scale * around.s;
+      }
+  return coarse_best;
+}
+
 // The wedge: on the ring it is bright, on the outer disc dark; the profile
 // ring minus disc, summed over 45 degrees, peaks at the wedge's middle.
 double wedge_rotation(const Level& level, double cx, double cy, double s) {
@@ -357,34 +395,7 @@ MarkerFit fit_marker(const cv::Mat& gray, const std::array<double, 4>& box, cons
   // 1. Centre and scale: the best radial match around the box centre.
   const Level search = make_level(gray, roi, sigma_search);
   Pose pose;
-  double best = -1e30;
-  // Sheet widths from 0.7 of the box's shorter side (a square sheet turned
-  // by 45 degrees fills 1.41 of its width) to its longer side: the network's
-  // box can be far off in one direction (30 px tall for a 14 px marker).
-  const double smallest = 0.7 * std::min(bw, bh), largest = 1.02 * std::max(bw, bh);
-  const int scales = std::max(5, static_cast<int>(std::ceil(std::log(largest / smallest) / std::log(1.1))) + 1);
-  for (int k = 0; k < scales; ++k) {
-    const double width = smallest * std::pow(largest / smallest, k / (scales - 1.0));
-    for (int j = -3; j <= 3; ++j)
-      for (int i = -3; i <= 3; ++i) {
-        const double cx = bcx + 0.08 * i * side, cy = bcy + 0.08 * j * side;
-        const double score = radial_score(search, cx, cy, width, false);
-        if (score > best) best = score, pose.cx = cx, pose.cy = cy, pose.s = width;
-      }
-  }
-  if (!(best >= options.min_contrast / 2)) return result;
-  // A finer grid around the best: a quarter of the step, and the scale.
-  {
-    const Pose around = pose;
-    best = -1e30;
-    for (double scale : {0.96, 1.0, 1.04})
-      for (int j = -3; j <= 3; ++j)
-        for (int i = -3; i <= 3; ++i) {
-          const double cx = around.cx + 0.02 * i * side, cy = around.cy + 0.02 * j * side;
-          const double score = radial_score(search, cx, cy, scale * around.s, true);
-          if (score > best) best = score, pose.cx = cx, pose.cy = cy, pose.s = scale * around.s;
-        }
-  }
+  if (!(search_centre_scale(search, box, options.min_contrast / 2, &pose) >= options.min_contrast / 2)) return result;
 
   // 2. Rotation from the wedge, 3. the fit, coarse then fine.
   const double sigma_coarse = std::max(0.7, 0.03 * pose.s);
@@ -450,6 +461,81 @@ MarkerFit fit_marker(const cv::Mat& gray, const std::array<double, 4>& box, cons
   if (result.found && result.direction_confidence >= options.min_direction_confidence)
     result.direction_deg = wrap_deg(result.rotation_deg + MarkerGeometry::kDirectionDeg);
   return result;
+}
+
+WedgeProfile wedge_profile(const cv::Mat& gray, const std::array<double, 4>& box) {
+  WedgeProfile result;
+  const double bw = box[2] - box[0], bh = box[3] - box[1];
+  if (gray.empty() || gray.type() != CV_8U || !(std::min(bw, bh) >= 4.0)) return result;
+  const cv::Rect roi = marker_fit_region(box, gray.size());
+  if (roi.width < 8 || roi.height < 8) return result;
+  constexpr double kMinContrast = 3.0;  // gray levels
+  Pose pose;
+  const Level search = make_level(gray, roi, search_sigma_px(0.5 * (bw + bh)));
+  if (!(search_centre_scale(search, box, kMinContrast, &pose) >= kMinContrast)) return result;
+  const Level level = make_level(gray, roi, std::max(0.6, 0.04 * pose.s));
+  static constexpr double kRing[] = {0.15, 0.19, 0.23};
+  static constexpr double kDisc[] = {0.34, 0.39, 0.44};
+  constexpr int kPerBin = 4;
+  for (int b = 0; b < kWedgeBins; ++b) {
+    double ring_sum = 0.0, disc_sum = 0.0;
+    for (int k = 0; k < kPerBin; ++k) {
+      const double a = (b + (k + 0.5) / kPerBin) * 2.0 * kPi / kWedgeBins;
+      const double ca = std::cos(a), sa = std::sin(a);
+      for (int r = 0; r < 3; ++r) {
+        double ring = 0.0, disc = 0.0;
+        if (!level.sample(pose.cx + kRing[r] * pose.s * ca, pose.cy - kRing[r] * pose.s * sa, &ring) ||
+            !level.sample(pose.cx + kDisc[r] * pose.s * ca, pose.cy - kDisc[r] * pose.s * sa, &disc))
+          return result;  // off the frame
+        ring_sum += ring;
+        disc_sum += disc;
+      }
+    }
+    result.ring[b] = ring_sum / (3 * kPerBin);
+    result.disc[b] = disc_sum / (3 * kPerBin);
+  }
+  auto median = [](std::array<double, kWedgeBins> v) {
+    std::nth_element(v.begin(), v.begin() + kWedgeBins / 2, v.end());
+    return v[kWedgeBins / 2];
+  };
+  result.contrast = median(result.disc) - median(result.ring);
+  if (!(result.contrast >= kMinContrast)) return result;
+  result.center_px = {pose.cx, pose.cy};
+  result.width_px = pose.s;
+  result.valid = true;
+  return result;
+}
+
+WedgeStrength wedge_strength(const WedgeProfile& profile) {
+  constexpr int kWindow = kWedgeBins / 8;  // 45 degrees
+  constexpr int kRest = kWedgeBins - kWindow;
+  WedgeStrength best;
+  if (!(profile.contrast > 0.0)) return best;
+  double ring_total = 0.0, disc_total = 0.0;
+  for (int b = 0; b < kWedgeBins; ++b) ring_total += profile.ring[b], disc_total += profile.disc[b];
+  double best_turn = -1e30;
+  int best_start = 0;
+  for (int start = 0; start < kWedgeBins; ++start) {
+    double ring = 0.0, disc = 0.0;
+    for (int k = 0; k < kWindow; ++k) ring += profile.ring[(start + k) % kWedgeBins], disc += profile.disc[(start + k) % kWedgeBins];
+    const double rise = (ring / kWindow - (ring_total - ring) / kRest) / profile.contrast;
+    const double fall = ((disc_total - disc) / kRest - disc / kWindow) / profile.contrast;
+    if (rise + fall > best_turn) best_turn = rise + fall, best_start = start, best.ring_rise = rise, best.disc_fall = fall;
+  }
+  // The other sectors' scatter about their means, ring and disc apart.
+  auto scatter = [&](const std::array<double, kWedgeBins>& v) {
+    double sum = 0.0, squares = 0.0;
+    for (int b = 0; b < kWedgeBins; ++b)
+      if ((b - best_start + kWedgeBins) % kWedgeBins >= kWindow) sum += v[b], squares += v[b] * v[b];
+    const double mean = sum / kRest;
+    return std::sqrt(std::max(0.0, squares / kRest - mean * mean) * kRest / (kRest - 1.0)) / profile.contrast;
+  };
+  const double spread = std::sqrt(1.0 / kWindow + 1.0 / kRest);
+  best.ring_z = best.ring_rise / std::max(1e-6, scatter(profile.ring) * spread);
+  best.disc_z = best.disc_fall / std::max(1e-6, scatter(profile.disc) * spread);
+  best.z = std::min(best.ring_z, best.disc_z);
+  best.direction_deg = wrap_deg((best_start + 0.5 * kWindow) * 360.0 / kWedgeBins);
+  return best;
 }
 
 }  // namespace ldy::tracker

@@ -50,4 +50,36 @@ cv::Rect marker_fit_region(const std::array<double, 4>& box, const cv::Size& fra
 // (x0, y0, x1, y1, pixel centres). Pixels off the frame are not used.
 MarkerFit fit_marker(const cv::Mat& gray, const std::array<double, 4>& box, const MarkerFitOptions& options = {});
 
+// The wedge seen round the circle, for markers too small for the fit to find
+// it on one frame (7-20 px, where it is 1-3 px across): at the centre and
+// width of the fit's step 1, the ring (0.15-0.23 W) and the outer disc
+// (0.34-0.44 W) averaged in each of kWedgeBins sectors. Inside the wedge the
+// ring turns white and the disc black; a decoy (the rings, no wedge) is flat,
+// and a shadow across a look-alike darkens its disc but leaves its ring dark.
+inline constexpr int kWedgeBins = 32;
+struct WedgeProfile {
+  bool valid = false;
+  std::array<double, 2> center_px{};
+  double width_px = 0.0;
+  double contrast = 0.0;                  // outer disc minus ring, gray levels (medians over the sectors)
+  std::array<double, kWedgeBins> ring{};  // sector k: image angles k..k+1 x 360/kWedgeBins (CCW as displayed)
+  std::array<double, kWedgeBins> disc{};
+};
+WedgeProfile wedge_profile(const cv::Mat& gray, const std::array<double, 4>& box);
+
+// The 45-degree window where the profile (or a sum of profiles) turns most,
+// and how much: the ring's rise and the disc's fall there against the other
+// sectors, over the contrast (a rendered marker about 0.8 each, a decoy near
+// 0); each in units of the other sectors' scatter, and the smaller of those;
+// and the window's middle (image angle, degrees), the marker's direction.
+struct WedgeStrength {
+  double ring_rise = 0.0;
+  double disc_fall = 0.0;
+  double ring_z = 0.0;
+  double disc_z = 0.0;
+  double z = 0.0;
+  double direction_deg = 0.0;
+};
+WedgeStrength wedge_strength(const WedgeProfile& profile);
+
 }  // namespace ldy::tracker

@@ -73,6 +73,9 @@ void MarkerTracker::drop_track() {
   predicted_frames_ = 0;
   no_wedge_frames_ = 0;
   wedge_detections_ = 0;
+  confirmed_ = false;
+  unconfirmed_detections_ = 0;
+  recent_profiles_.clear();
   recent_confidences_.clear();
 }
 
@@ -320,9 +323,11 @@ TrackResult MarkerTracker::process(const cv::Mat& bgr, double time_s) {
     const cv::Rect profile_region(static_cast<int>(b[0] - margin), static_cast<int>(b[1] - margin),
                                   static_cast<int>(b[2] - b[0] + 2 * margin), static_cast<int>(b[3] - b[1] + 2 * margin));
     const bool profile = large && options_.checker != CheckerMode::kNone;
+    const bool need_evidence = fit_enabled && options_.wedge_evidence && !confirmed_;
     const cv::Mat* gray = nullptr;
-    if (profile || use_fit)
-      gray = &gray_mean(bgr, use_fit ? marker_fit_region(b, bgr.size()) | profile_region : profile_region, gray_);
+    if (profile || use_fit || need_evidence)
+      gray = &gray_mean(bgr, use_fit || need_evidence ? marker_fit_region(b, bgr.size()) | profile_region : profile_region,
+                        gray_);
     result.times.preprocess_ms += ms_since(t);
     // The fit first: from 12 px up it gives the centre and the heading. On
     // a large box Profile Checker v2 (the paper's) is the fallback where the
@@ -382,12 +387,41 @@ TrackResult MarkerTracker::process(const cv::Mat& bgr, double time_s) {
     // its wedge and then fails the fit is going behind a cover (its box
     // still found): the track coasts through that.
     if (measured_direction) ++wedge_detections_;
-    const bool confirmed = wedge_detections_ >= options_.wedge_confirmed_detections;
+    if (wedge_detections_ >= options_.wedge_confirmed_detections) confirmed_ = true;
+    if (need_evidence && !confirmed_) {
+      // The wedge's evidence summed over the last detections.
+      t = Clock::now();
+      const WedgeProfile seen = wedge_profile(*gray, b);
+      if (seen.valid) {
+        recent_profiles_.push_back(seen);
+        if (static_cast<int>(recent_profiles_.size()) > options_.wedge_evidence_detections)
+          recent_profiles_.pop_front();
+      }
+      WedgeProfile sum;
+      for (const WedgeProfile& p : recent_profiles_) {
+        for (int k = 0; k < kWedgeBins; ++k) sum.ring[k] += p.ring[k], sum.disc[k] += p.disc[k];
+        sum.contrast += p.contrast;
+        sum.width_px += p.width_px / static_cast<double>(recent_profiles_.size());
+      }
+      const WedgeStrength evidence = wedge_strength(sum);
+      result.times.profile_ms += ms_since(t);
+      const bool both = evidence.z >= options_.wedge_evidence_z && evidence.ring_rise >= options_.wedge_evidence_turn &&
+                        evidence.disc_fall >= options_.wedge_evidence_turn;
+      const bool disc_alone = sum.width_px < options_.wedge_evidence_small_px &&
+                              evidence.disc_z >= options_.wedge_evidence_small_z &&
+                              evidence.disc_fall >= options_.wedge_evidence_small_fall && evidence.ring_rise >= 0.0;
+      if (!recent_profiles_.empty() && (both || disc_alone)) confirmed_ = true;
+    }
+    const bool confirmed = confirmed_;
+    if (!confirmed_) ++unconfirmed_detections_;
+    // Held this long without showing the wedge: a look-alike.
+    const bool never_confirmed = fit_enabled && options_.wedge_evidence && !confirmed_ &&
+                                 unconfirmed_detections_ >= options_.unconfirmed_drop_detections;
     const bool wedge_visible = fit_enabled && (fitted || !confirmed) &&
                                std::min(b[2] - b[0], b[3] - b[1]) >= options_.wedge_required_px && b[0] >= 2 &&
                                b[1] >= 2 && b[2] <= bgr.cols - 3 && b[3] <= bgr.rows - 3;
     no_wedge_frames_ = wedge_visible && !measured_direction ? no_wedge_frames_ + 1 : 0;
-    if (options_.decoy_drop_frames > 0 && no_wedge_frames_ >= options_.decoy_drop_frames) {
+    if ((options_.decoy_drop_frames > 0 && no_wedge_frames_ >= options_.decoy_drop_frames) || never_confirmed) {
       rejected_.push_back({box_centre, size, frame_index_});
       drop_track();
       last_marker_px_ = 0.0;
@@ -442,12 +476,11 @@ TrackResult MarkerTracker::process(const cv::Mat& bgr, double time_s) {
   // A track whose recent detections are weak, and that has not shown the
   // wedge, is held but not shown. (A marker that has shown it is boxed
   // weakly as a cover slides over it: it stays shown, and coasts.)
-  if (result.state != TrackState::kLost && !recent_confidences_.empty() &&
-      wedge_detections_ < options_.wedge_confirmed_detections) {
+  if (result.state != TrackState::kLost && !recent_confidences_.empty() && !confirmed_) {
     double mean = 0.0;
     for (double c : recent_confidences_) mean += c;
     mean /= static_cast<double>(recent_confidences_.size());
-    if (mean < options_.weak_track_confidence) {
+    if (mean < options_.weak_track_confidence || (fit_enabled && options_.wedge_evidence)) {
       result.state = TrackState::kLost;
       result.center_px.reset();
       result.bbox_px.reset();

@@ -82,6 +82,32 @@ struct TrackerOptions {
   // held by the crops 0.05-0.2.
   int weak_track_detections = 4;
   double weak_track_confidence = 0.3;
+  // Wedge evidence, with the fit (the ldy mode): the wedge is 1-3 px across
+  // on a 7-20 px marker, too little for the fit on one frame, but the ring's
+  // rise and the disc's fall over its 45 degrees (tracker/marker_fit.h,
+  // wedge_profile) summed over a track's last wedge_evidence_detections
+  // detections stand out of the noise. A track is *confirmed* once that sum
+  // shows both, each at least wedge_evidence_turn of the contrast and
+  // wedge_evidence_z in units of the scatter; or, on a sheet narrower than
+  // wedge_evidence_small_px (whose ring, under 2.3 px in radius, blurs into
+  // the centre disc), once the disc's fall alone reaches
+  // wedge_evidence_small_fall and wedge_evidence_small_z, with no fall of the
+  // ring; or once the fit has found the wedge on wedge_confirmed_detections
+  // detections. Until then it is held (cropped, predicted) but output as
+  // lost, and after unconfirmed_drop_detections detections it is dropped and
+  // its place not searched again for rejected_memory_frames. Measured over 8
+  // frames from the true box (docs/tracker.md): the marker z 6.8 or more
+  // (5th percentile) from 10 px, the disc's z 8.7 and fall 0.61 from 6 px;
+  // the look-alikes of the no-marker set z at most 3.5, and none with the
+  // disc's z 6 and fall 0.45 under 10 px.
+  bool wedge_evidence = true;
+  double wedge_evidence_z = 5.0;
+  double wedge_evidence_turn = 0.25;
+  double wedge_evidence_small_px = 10.0;
+  double wedge_evidence_small_z = 6.0;
+  double wedge_evidence_small_fall = 0.45;
+  int wedge_evidence_detections = 8;
+  int unconfirmed_drop_detections = 12;
   double gate_chi2 = 13.8;          // 99.9 % of a 2-D Gaussian
   double gate_min_px = 6.0;         // never gate tighter than this
   // Nor may a held track's detection be larger than the prediction by more
@@ -175,6 +201,9 @@ class MarkerTracker {
   int proposal_misses_ = 0;  // acquisition frames in a row whose proposals verified nothing
   int no_wedge_frames_ = 0;  // detections in a row, large enough to show it, without the wedge
   int wedge_detections_ = 0;  // the track's detections with the wedge found
+  bool confirmed_ = false;    // the track has shown the wedge (options: wedge_evidence)
+  int unconfirmed_detections_ = 0;  // the track's detections before it was confirmed
+  std::deque<WedgeProfile> recent_profiles_;  // of the track's last detections, while not confirmed
   std::deque<double> recent_confidences_;  // of the track's last detections
   double last_marker_px_ = 0.0;  // the size of the last detection in this sequence
   struct Rejected {
