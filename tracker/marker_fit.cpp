@@ -287,18 +287,21 @@ double radial_score(const Level& level, double cx, double cy, double s, bool fin
 }
 
 // Step 1 of the fit: around the box centre, the centre and sheet width whose
-// radial profile has the best contrast on a 7 x 7 grid at 5 or more scales,
+// radial profile has the best contrast on a 7 x 7 grid at 5 or more scales
+// (widths from smallest_ratio of the box's shorter side to its longer side),
 // refined on a grid a quarter as coarse where that contrast reaches
 // `min_contrast`; returns the first grid's best contrast.
-double search_centre_scale(const Level& search, const std::array<double, 4>& box, double min_contrast, Pose* pose) {
+double search_centre_scale(const Level& search, const std::array<double, 4>& box, double min_contrast,
+                           double smallest_ratio, Pose* pose) {
   const double bw = box[2] - box[0], bh = box[3] - box[1];
   const double side = 0.5 * (bw + bh);
   const double bcx = 0.5 * (box[0] + box[2]), bcy = 0.5 * (box[1] + box[3]);
   double best = -1e30;
-  // Sheet widths from 0.7 of the box's shorter side (a square sheet turned
-  // by 45 degrees fills 1.41 of its width) to its longer side: the network's
-  // box can be far off in one direction (30 px tall for a 14 px marker).
-  const double smallest = 0.7 * std::min(bw, bh), largest = 1.02 * std::max(bw, bh);
+  // Sheet widths from smallest_ratio of the box's shorter side (a square
+  // sheet turned by 45 degrees fills 1.41 of its width) to its longer side:
+  // the network's box can be far off in one direction (30 px tall for a
+  // 14 px marker).
+  const double smallest = smallest_ratio * std::min(bw, bh), largest = 1.02 * std::max(bw, bh);
   const int scales = std::max(5, static_cast<int>(std::ceil(std::log(largest / smallest) / std::log(1.1))) + 1);
   for (int k = 0; k < scales; ++k) {
     const double width = smallest * std::pow(largest / smallest, k / (scales - 1.0));
@@ -395,7 +398,7 @@ MarkerFit fit_marker(const cv::Mat& gray, const std::array<double, 4>& box, cons
   // 1. Centre and scale: the best radial match around the box centre.
   const Level search = make_level(gray, roi, sigma_search);
   Pose pose;
-  if (!(search_centre_scale(search, box, options.min_contrast / 2, &pose) >= options.min_contrast / 2)) return result;
+  if (!(search_centre_scale(search, box, options.min_contrast / 2, 0.7, &pose) >= options.min_contrast / 2)) return result;
 
   // 2. Rotation from the wedge, 3. the fit, coarse then fine.
   const double sigma_coarse = std::max(0.7, 0.03 * pose.s);
@@ -472,7 +475,9 @@ WedgeProfile wedge_profile(const cv::Mat& gray, const std::array<double, 4>& box
   constexpr double kMinContrast = 3.0;  // gray levels
   Pose pose;
   const Level search = make_level(gray, roi, search_sigma_px(0.5 * (bw + bh)));
-  if (!(search_centre_scale(search, box, kMinContrast, &pose) >= kMinContrast)) return result;
+  // Down to half the box: a far marker's network box is often larger than the
+  // sheet turned in it.
+  if (!(search_centre_scale(search, box, kMinContrast, 0.5, &pose) >= kMinContrast)) return result;
   const Level level = make_level(gray, roi, std::max(0.6, 0.04 * pose.s));
   static constexpr double kRing[] = {0.15, 0.19, 0.23};
   static constexpr double kDisc[] = {0.34, 0.39, 0.44};

@@ -86,6 +86,16 @@ void MarkerTracker::prepare(const cv::Size& frame_size) {
     detector_.detect(blank, cv::Rect(0, 0, std::min(size, blank.cols), std::min(size, blank.rows)), size);
 }
 
+bool MarkerTracker::shows_wedge(const WedgeProfile& profile) const {
+  const WedgeStrength evidence = wedge_strength(profile);
+  const bool both = evidence.z >= options_.wedge_evidence_z && evidence.ring_rise >= options_.wedge_evidence_turn &&
+                    evidence.disc_fall >= options_.wedge_evidence_turn;
+  const bool disc_alone = profile.width_px < options_.wedge_evidence_small_px &&
+                          evidence.disc_z >= options_.wedge_evidence_small_z &&
+                          evidence.disc_fall >= options_.wedge_evidence_small_fall && evidence.ring_rise >= 0.0;
+  return both || disc_alone;
+}
+
 TrackResult MarkerTracker::process(const cv::Mat& bgr, double time_s) {
   const auto start = Clock::now();
   // The pattern fit belongs to the ldy mode (Profile Checker v2) only.
@@ -190,11 +200,23 @@ TrackResult MarkerTracker::process(const cv::Mat& bgr, double time_s) {
       ImageDetection detection;
       double score;  // confidence, + 1 where the wedge was found
     };
+    // The wedge's evidence on this frame alone (a far marker's, where the
+    // fit cannot see it).
+    auto wedge_on_frame = [&](const std::array<double, 4>& b) {
+      const auto t0 = Clock::now();
+      const WedgeProfile seen = wedge_profile(gray_mean(bgr, marker_fit_region(b, bgr.size()), gray_), b);
+      result.times.profile_ms += ms_since(t0);
+      return seen.valid && shows_wedge(seen);
+    };
     auto verify = [&](const Eigen::Vector2d& centre, double size, int crop_input) -> std::optional<Verified> {
       const cv::Rect crop = square_around(centre, options_.crop_factor * size);
       for (ImageDetection v : detect(crop, crop_input)) {
         if ((centre_of(v) - centre).norm() > std::max(8.0, size)) continue;
-        if (v.confidence < options_.acquire_confidence) return std::nullopt;
+        // A weak box passes where the wedge is seen in it (a marker in fog,
+        // 8-12 gray levels of contrast, that the network doubts).
+        const bool evidence = fit_enabled && options_.wedge_evidence && v.confidence < options_.acquire_confidence &&
+                              v.confidence >= options_.wedge_evidence_confidence && wedge_on_frame(v.bbox_px);
+        if (v.confidence < options_.acquire_confidence && !evidence) return std::nullopt;
         // A marker filling half the crop may be cut by it (a proposal's crop
         // is sized for a far marker): look again with a crop sized for the box.
         const double found = std::max(v.bbox_px[2] - v.bbox_px[0], v.bbox_px[3] - v.bbox_px[1]);
@@ -211,9 +233,12 @@ TrackResult MarkerTracker::process(const cv::Mat& bgr, double time_s) {
         if (fit_enabled && std::min(b[2] - b[0], b[3] - b[1]) >= options_.fit.min_box_px) {
           // The wedge, found by the pattern fit from 12 px up.
           const MarkerFit fit = fit_in(gray_mean(bgr, marker_fit_region(b, bgr.size()), gray_), b);
-          const bool wedge = fit.found && fit.direction_deg;
+          const bool wedge = (fit.found && fit.direction_deg) || evidence ||
+                             (options_.wedge_evidence && wedge_on_frame(b));
           if (wedge) score += 1.0;
           if (!wedge && std::min(b[2] - b[0], b[3] - b[1]) >= options_.wedge_required_px) return std::nullopt;
+        } else if (fit_enabled && options_.wedge_evidence && (evidence || wedge_on_frame(b))) {
+          score += 1.0;  // under the fit's 12 px
         } else if (b[2] - b[0] >= options_.wedge_check_px && b[3] - b[1] >= options_.wedge_check_px) {
           const double margin = 0.15 * std::max(b[2] - b[0], b[3] - b[1]);
           const cv::Rect region(static_cast<int>(b[0] - margin), static_cast<int>(b[1] - margin),
@@ -403,14 +428,8 @@ TrackResult MarkerTracker::process(const cv::Mat& bgr, double time_s) {
         sum.contrast += p.contrast;
         sum.width_px += p.width_px / static_cast<double>(recent_profiles_.size());
       }
-      const WedgeStrength evidence = wedge_strength(sum);
+      if (!recent_profiles_.empty() && shows_wedge(sum)) confirmed_ = true;
       result.times.profile_ms += ms_since(t);
-      const bool both = evidence.z >= options_.wedge_evidence_z && evidence.ring_rise >= options_.wedge_evidence_turn &&
-                        evidence.disc_fall >= options_.wedge_evidence_turn;
-      const bool disc_alone = sum.width_px < options_.wedge_evidence_small_px &&
-                              evidence.disc_z >= options_.wedge_evidence_small_z &&
-                              evidence.disc_fall >= options_.wedge_evidence_small_fall && evidence.ring_rise >= 0.0;
-      if (!recent_profiles_.empty() && (both || disc_alone)) confirmed_ = true;
     }
     const bool confirmed = confirmed_;
     if (!confirmed_) ++unconfirmed_detections_;

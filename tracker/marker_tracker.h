@@ -107,6 +107,10 @@ struct TrackerOptions {
   double wedge_evidence_small_z = 6.0;
   double wedge_evidence_small_fall = 0.45;
   int wedge_evidence_detections = 8;
+  // Acquiring, a candidate in which the wedge is seen on its frame ranks
+  // with those in which the fit finds it, and passes with a confidence from
+  // this (under acquire_confidence): a marker in fog that the network doubts.
+  double wedge_evidence_confidence = 0.05;
   int unconfirmed_drop_detections = 12;
   double gate_chi2 = 13.8;          // 99.9 % of a 2-D Gaussian
   double gate_min_px = 6.0;         // never gate tighter than this
@@ -188,6 +192,8 @@ class MarkerTracker {
 
  private:
   void drop_track();  // the track ends; the search starts again
+  // The wedge_evidence rules on a profile (one detection's, or a sum).
+  bool shows_wedge(const WedgeProfile& profile) const;
 
   Detector& detector_;
   TrackerOptions options_;

@@ -19,7 +19,10 @@ struct RingProposalOptions {
   // Marker widths searched, px: 6 px is the sheet at about 115 m, 27 px at
   // about 25 m; closer markers are the full frame's (docs/tracker.md).
   std::vector<double> widths_px = {6, 8, 11, 15, 20, 27};
-  double min_contrast = 12.0;  // annulus mean minus core mean, gray levels (0-255)
+  // Annulus mean minus core mean, gray levels (0-255). A 14 px marker in the
+  // evening fog at 50 m shows 8-12; the wedge evidence (tracker/marker_tracker.h)
+  // keeps the look-alikes this lets through from being shown.
+  double min_contrast = 5.0;
   int max_proposals = 24;
 };
 
