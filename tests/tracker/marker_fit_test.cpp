@@ -189,6 +189,115 @@ TEST(MarkerFit, DecoyHasACentreButNoDirection) {
   EXPECT_LT(fit.direction_confidence, 0.3);
 }
 
+// The drawn marker blurred (sigma `blur` px) with Gaussian noise (sigma
+// `noise` gray levels), a far camera's view.
+cv::Mat degraded(const cv::Mat& image, double blur, double noise, uint64_t seed) {
+  cv::Mat f;
+  image.convertTo(f, CV_32F);
+  cv::GaussianBlur(f, f, cv::Size(0, 0), blur);
+  cv::Mat n(f.size(), CV_32F);
+  cv::RNG rng(seed);
+  rng.fill(n, cv::RNG::NORMAL, 0.0, noise);
+  f += n;
+  cv::Mat out;
+  f.convertTo(out, CV_8U);
+  return out;
+}
+
+// A network-like box for a sheet `width` px wide turned by `rotation_deg`:
+// its turned extent, grown by 10 % and shifted by a tenth of the width.
+std::array<double, 4> far_box(double width, double cx, double cy, double rotation_deg) {
+  const double a = rotation_deg * 3.14159265358979323846 / 180.0;
+  const double half = 0.55 * width * (std::abs(std::cos(a)) + std::abs(std::sin(a)));
+  return {cx + 0.1 * width - half, cy - 0.1 * width - half, cx + 0.1 * width + half, cy - 0.1 * width + half};
+}
+
+// The wedge evidence of tracker/marker_tracker.h: both the ring's rise and
+// the disc's fall from 10 px, the disc's fall alone below.
+bool passes(const WedgeProfile& p) {
+  const WedgeStrength s = wedge_strength(p);
+  if (p.width_px >= 10.0) return s.z >= 5.0 && s.ring_rise >= 0.25 && s.disc_fall >= 0.25;
+  return s.disc_z >= 6.0 && s.disc_fall >= 0.45 && s.ring_rise >= 0.0;
+}
+
+// On one frame: a rendered marker's wedge is seen, where it is, from 9 px
+// (tilted, motion-blurred, over grass and concrete, from a detector-like
+// box), and the drawn decoy's (no wedge) is not.
+TEST(WedgeEvidence, TheMarkerShowsItsWedgeAndTheDecoyDoesNot) {
+  int passed = 0;
+  for (double width : {9.0, 12.0, 20.0})
+    for (int k = 0; k < 4; ++k) {
+      const double yaw = 11.0 + 90.0 * k + 7.0 * k * k;
+      const Rendered r = render_marker(width, yaw, k % 2 == 1);
+      ASSERT_TRUE(r.truth.center_px && r.truth.direction_deg && r.truth.bbox_px);
+      const WedgeProfile marker = wedge_profile(r.gray, detector_box(r.truth, k));
+      ASSERT_TRUE(marker.valid) << width << " px, yaw " << yaw;
+      EXPECT_NEAR(marker.center_px[0], (*r.truth.center_px)[0], 0.1 * width) << width << " px, yaw " << yaw;
+      EXPECT_NEAR(marker.center_px[1], (*r.truth.center_px)[1], 0.1 * width) << width << " px, yaw " << yaw;
+      const WedgeStrength s = wedge_strength(marker);
+      if (passes(marker))
+        ++passed;
+      else
+        std::printf("  wedge not seen at %.0f px, yaw %.0f: rise %.2f fall %.2f z %.1f disc z %.1f\n", width, yaw,
+                    s.ring_rise, s.disc_fall, s.z, s.disc_z);
+      EXPECT_LT(wrapped_angle_difference_deg(s.direction_deg, *r.truth.direction_deg), 12.0)
+          << width << " px, yaw " << yaw;
+      EXPECT_GT(s.disc_z, 6.0) << width << " px, yaw " << yaw;
+    }
+  // Measured 10 of 12 on one frame (the other two: z 4.4 and 4.5, under 5);
+  // the tracker sums a track's detections.
+  EXPECT_GE(passed, 10);
+  uint64_t seed = 1;
+  for (double width : {12.0, 20.0, 40.0})
+    for (double rotation : {0.0, 100.0, 222.0, 318.0}) {
+      const WedgeProfile decoy = wedge_profile(degraded(drawn_marker(width, 161.3, 118.6, rotation, false), 0.7, 3.0, ++seed),
+                                               far_box(width, 161.3, 118.6, rotation));
+      ASSERT_TRUE(decoy.valid) << width << " px, " << rotation;
+      const WedgeStrength d = wedge_strength(decoy);
+      EXPECT_FALSE(passes(decoy)) << width << " px, " << rotation << ": rise " << d.ring_rise << " fall "
+                                  << d.disc_fall << " z " << d.z << " disc z " << d.disc_z;
+      EXPECT_LT(std::min(d.ring_rise, d.disc_fall), 0.15) << width << " px, " << rotation;
+    }
+}
+
+// A shadow across a decoy darkens a sector of its white disc, as the wedge
+// does, but its ring stays dark: not the wedge.
+TEST(WedgeEvidence, AShadowAcrossADecoyIsNotTheWedge) {
+  for (double width : {14.0, 24.0}) {
+    cv::Mat image = drawn_marker(width, 161.3, 118.6, 30.0, false);
+    // A pole's shadow: a band 0.15 W wide from the centre outwards, at 40 %.
+    cv::Mat shaded = image.clone();
+    cv::rectangle(shaded, cv::Point2d(161.3, 118.6 - 0.075 * width), cv::Point2d(161.3 + width, 118.6 + 0.075 * width),
+                  cv::Scalar(0), cv::FILLED);
+    cv::addWeighted(image, 0.6, shaded, 0.4, 0.0, image);
+    const WedgeProfile p = wedge_profile(degraded(image, 0.7, 2.0, 7), far_box(width, 161.3, 118.6, 30.0));
+    ASSERT_TRUE(p.valid) << width;
+    const WedgeStrength s = wedge_strength(p);
+    EXPECT_GT(s.disc_fall, 0.1) << width << ": the shadow is there";
+    EXPECT_LT(s.ring_rise, 0.25) << width;
+    EXPECT_FALSE(passes(p)) << width << ": rise " << s.ring_rise << " fall " << s.disc_fall << " z " << s.z;
+  }
+}
+
+TEST(WedgeEvidence, NothingThere) {
+  const cv::Mat flat(240, 320, CV_8U, cv::Scalar(120));
+  EXPECT_FALSE(wedge_profile(flat, {150.0, 110.0, 170.0, 130.0}).valid);
+  cv::Mat noise(240, 320, CV_8U);
+  cv::randu(noise, 0, 255);
+  const WedgeProfile p = wedge_profile(noise, {150.0, 110.0, 170.0, 130.0});
+  if (p.valid) {
+    EXPECT_FALSE(passes(p));
+  }
+  // Too small, off the frame, not 8-bit: nothing, no crash.
+  const cv::Mat marker = drawn_marker(12.0, 161.3, 118.6, 0.0, true);
+  EXPECT_FALSE(wedge_profile(marker, {160.0, 117.0, 163.0, 120.0}).valid);
+  EXPECT_FALSE(wedge_profile(marker, {400.0, 300.0, 420.0, 320.0}).valid);
+  cv::Mat floats;
+  marker.convertTo(floats, CV_32F);
+  EXPECT_FALSE(wedge_profile(floats, far_box(12.0, 161.3, 118.6, 0.0)).valid);
+  EXPECT_FALSE(wedge_strength(WedgeProfile{}).z > 0.0);
+}
+
 TEST(MarkerFit, NothingToFit) {
   cv::Mat flat(240, 320, CV_8U, cv::Scalar(120));
   EXPECT_FALSE(fit_marker(flat, {140.0, 98.0, 184.0, 141.0}).found);

@@ -144,7 +144,9 @@ TEST(TrackedSequence, AWhiteRingAndADiscWithoutAMarkerGiveNoBox) {
   ASSERT_EQ(t.summary.marker_frames(), 0);
   ASSERT_EQ(t.summary.frames, 52);
   if (std::getenv("LDY_PRINT_FIGURES")) std::printf("[figures] look-alikes: %d false outputs\n", t.summary.false_outputs());
-  EXPECT_LE(t.summary.false_outputs(), 2);  // measured 0 (43 before weak tracks were hidden)
+  // Measured 0 (43 before weak tracks were hidden; 0 also since a track is
+  // shown only once its wedge is seen).
+  EXPECT_EQ(t.summary.false_outputs(), 0);
 }
 
 TEST(TrackedSequence, APredictedTrackBridgesAShortFullOcclusionAndReacquires) {
