@@ -15,7 +15,11 @@
 //   descent's first frame (1280 x 720, 50 m): ms per frame.
 // BM_MarkerFit/width: the pattern fit (tracker/marker_fit.h) on the descent's
 //   frame whose marker is nearest that width (px), from its true box: ms.
+// BM_WedgeProfile/width: the wedge evidence (wedge_profile and
+//   wedge_strength) on the same frames: ms.
+#include <array>
 #include <filesystem>
+#include <optional>
 
 #include <benchmark/benchmark.h>
 #include <opencv2/core/utility.hpp>
@@ -131,6 +135,41 @@ void BM_RingProposals(benchmark::State& state) {
   benchmark::DoNotOptimize(n);
 }
 BENCHMARK(BM_RingProposals)->Unit(benchmark::kMillisecond)->UseRealTime();
+
+// The descent's frame whose marker is nearest `width` px, as the tracker's gray.
+struct NearestFrame {
+  cv::Mat gray;
+  std::array<double, 4> box{};
+  double width_px = 0.0;
+};
+std::optional<NearestFrame> frame_nearest(double width) {
+  descent_video();
+  const fs::path frames = fs::temp_directory_path() / "ldy_bench_descent" / "frames";
+  const auto truth = annotations::read_records((frames / "groundtruth.jsonl").string());
+  const annotations::FrameRecord* nearest = nullptr;
+  for (const auto& t : truth)
+    if (t.marker_width_px && t.bbox_px &&
+        (!nearest || std::abs(*t.marker_width_px - width) < std::abs(*nearest->marker_width_px - width)))
+      nearest = &t;
+  if (!nearest) return std::nullopt;
+  NearestFrame f;
+  cv::transform(cv::imread((frames / nearest->image).string()), f.gray, cv::Matx13f(1.0f / 3, 1.0f / 3, 1.0f / 3));
+  f.box = *nearest->bbox_px;
+  f.width_px = *nearest->marker_width_px;
+  return f;
+}
+
+void BM_WedgeProfile(benchmark::State& state) {
+  const auto f = frame_nearest(static_cast<double>(state.range(0)));
+  if (!f) return state.SkipWithError("no frame with a marker");
+  cv::setNumThreads(2);
+  double z = 0.0;
+  for (auto _ : state) z += tracker::wedge_strength(tracker::wedge_profile(f->gray, f->box)).z;
+  state.counters["z"] = benchmark::Counter(z, benchmark::Counter::kAvgIterations);
+  state.counters["width_px"] = f->width_px;
+}
+BENCHMARK(BM_WedgeProfile)->ArgName("width")->Arg(8)->Arg(14)->Arg(20)->Arg(40)
+    ->Unit(benchmark::kMillisecond)->UseRealTime();
 
 void BM_MarkerFit(benchmark::State& state) {
   descent_video();

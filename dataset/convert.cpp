@@ -7,6 +7,7 @@
 
 #include "annotations/atomic_file.h"
 #include "annotations/exporters.h"
+#include "dataset/refused_request.h"
 #include "dataset/voc_dataset.h"
 
 namespace ldy::dataset {
@@ -125,7 +126,7 @@ void convert(const ConvertOptions& o) {
   const fs::path out = fs::absolute(o.out_dir).lexically_normal();
   std::error_code ec;
   if (fs::exists(out) && !(fs::is_directory(out) && fs::is_empty(out, ec)))
-    throw std::runtime_error(out.string() + ": output folder is not empty");
+    throw RefusedRequest(out.string() + ": output folder is not empty");
   const fs::path tmp = out.parent_path() / ("." + out.filename().string() + ".tmp." + std::to_string(::getpid()));
   fs::remove_all(tmp, ec);
   make_dirs(tmp);

@@ -17,7 +17,9 @@ struct ConvertOptions {
 
 // Writes the export into a temporary folder beside out_dir and renames it into
 // place when complete. Images are hard links to the dataset's (copies where
-// the file system has no hard links). Throws std::runtime_error naming the file.
+// the file system has no hard links). Throws RefusedRequest
+// (dataset/refused_request.h) for an output folder that is not empty, and
+// std::runtime_error naming the file for any other problem.
 void convert(const ConvertOptions& options);
 
 // Where each reader looks for the label of an image (the path as listed):

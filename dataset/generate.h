@@ -9,6 +9,8 @@
 #include <stdexcept>
 #include <string>
 
+#include "dataset/refused_request.h"
+
 namespace ldy::dataset {
 
 struct GenerateOptions {
@@ -28,14 +30,6 @@ struct GenerateOptions {
 
   // Throws RefusedRequest naming the first bad field.
   void check() const;
-};
-
-// A request refused before anything was written: bad options, a bad scene or
-// recipe, a folder holding another run. (`ldy generate` exits 2 on it, and 1
-// on any other error.)
-class RefusedRequest : public std::runtime_error {
- public:
-  using std::runtime_error::runtime_error;
 };
 
 enum class GenerateOutcome {

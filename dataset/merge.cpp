@@ -10,6 +10,7 @@
 #include "annotations/atomic_file.h"
 #include "dataset/layout.h"
 #include "dataset/plan.h"
+#include "dataset/refused_request.h"
 
 namespace ldy::dataset {
 
@@ -18,15 +19,15 @@ using nlohmann::json;
 
 MergeSummary merge(const std::string& out_dir, const std::vector<std::string>& shard_dirs) {
   const fs::path out(out_dir);
-  if (shard_dirs.empty()) throw std::runtime_error("no shard folders given");
+  if (shard_dirs.empty()) throw RefusedRequest("no shard folders given");
   // A merge that failed (a full disk) is run again with the same shards
   // into the same folder: what it copied is copied again.
   const json merge = {{"shards", shard_dirs}};
   if (has_entries(out)) {
     const std::optional<json> previous = read_marker_file(out / kMergeFile);
-    if (!previous) throw std::runtime_error(out.string() + " is not empty");
+    if (!previous) throw RefusedRequest(out.string() + " is not empty");
     if (*previous != merge)
-      throw std::runtime_error(out.string() + " holds an unfinished merge of other shards (" + previous->dump() +
+      throw RefusedRequest(out.string() + " holds an unfinished merge of other shards (" + previous->dump() +
                                "); merge those again, or into a new folder");
   }
   std::optional<json> identity;

@@ -16,7 +16,9 @@ struct MergeSummary {
 // Checks that the shards are finished, belong to one run and hold all of its
 // sequences once, then copies them (each file checked and renamed into place)
 // and finalises. A merge that failed is run again with the same shards into
-// the same folder. Throws std::runtime_error naming the shard or folder.
+// the same folder. Throws RefusedRequest (dataset/refused_request.h) for no
+// shards or an output folder that holds something else, and
+// std::runtime_error naming the shard or folder for any other problem.
 MergeSummary merge(const std::string& out_dir, const std::vector<std::string>& shard_dirs);
 
 }  // namespace ldy::dataset

@@ -283,47 +283,47 @@ render::SceneDescription parse(const YAML::Node& root, const std::string& file, 
 
   {
     Section s = top.child("camera");
-    d.camera.width = s.integer("width", 1280, 16, 8192);
-    d.camera.height = s.integer("height", 720, 16, 8192);
-    d.camera.fov_deg = s.number("fov_deg", 94.0, 1.0, 170.0);
+    d.camera.width = s.integer("width", d.camera.width, 16, 8192);
+    d.camera.height = s.integer("height", d.camera.height, 16, 8192);
+    d.camera.fov_deg = s.number("fov_deg", d.camera.fov_deg, 1.0, 170.0);
     d.camera.fov_axis = *parse_fov_axis(s.option("fov_axis", "diagonal", {"diagonal", "horizontal", "vertical"}));
     Section k = s.child("distortion");
-    d.camera.distortion.k1 = k.number("k1", 0.0, -1.0, 1.0);
-    d.camera.distortion.k2 = k.number("k2", 0.0, -1.0, 1.0);
-    d.camera.distortion.p1 = k.number("p1", 0.0, -0.1, 0.1);
-    d.camera.distortion.p2 = k.number("p2", 0.0, -0.1, 0.1);
+    d.camera.distortion.k1 = k.number("k1", d.camera.distortion.k1, -1.0, 1.0);
+    d.camera.distortion.k2 = k.number("k2", d.camera.distortion.k2, -1.0, 1.0);
+    d.camera.distortion.p1 = k.number("p1", d.camera.distortion.p1, -0.1, 0.1);
+    d.camera.distortion.p2 = k.number("p2", d.camera.distortion.p2, -0.1, 0.1);
     k.reject_unused();
     s.reject_unused();
   }
   {
     Section s = top.child("trajectory");
     Trajectory& t = d.trajectory;
-    t.start_altitude_m = s.number("start_altitude_m", 50.0, 0.2, 1000.0);
-    t.end_altitude_m = s.number("end_altitude_m", 1.0, 0.2, 1000.0);
+    t.start_altitude_m = s.number("start_altitude_m", t.start_altitude_m, 0.2, 1000.0);
+    t.end_altitude_m = s.number("end_altitude_m", t.end_altitude_m, 0.2, 1000.0);
     if (t.end_altitude_m > t.start_altitude_m)
       s.fail(s.raw("end_altitude_m"), s.key_path("end_altitude_m"),
              "must not exceed start_altitude_m (" + std::to_string(t.start_altitude_m) + ")");
-    t.descent_speed_mps = s.number("descent_speed_mps", 6.0, 0.01, 50.0);
-    t.fps = s.number("fps", 30.0, 0.1, 1000.0);
-    t.offset_start_m = s.vector<2>("offset_start_m", Eigen::Vector2d::Zero(), -500.0, 500.0);
-    t.offset_end_m = s.vector<2>("offset_end_m", Eigen::Vector2d::Zero(), -500.0, 500.0);
-    t.velocity_mps = s.vector<2>("velocity_mps", Eigen::Vector2d::Zero(), -30.0, 30.0);
-    t.yaw_deg = s.number("yaw_deg", 0.0, -3600.0, 3600.0);
-    t.gimbal_pitch_deg = s.number("gimbal_pitch_deg", 0.0, -30.0, 30.0);
-    t.gimbal_roll_deg = s.number("gimbal_roll_deg", 0.0, -30.0, 30.0);
+    t.descent_speed_mps = s.number("descent_speed_mps", t.descent_speed_mps, 0.01, 50.0);
+    t.fps = s.number("fps", t.fps, 0.1, 1000.0);
+    t.offset_start_m = s.vector<2>("offset_start_m", t.offset_start_m, -500.0, 500.0);
+    t.offset_end_m = s.vector<2>("offset_end_m", t.offset_end_m, -500.0, 500.0);
+    t.velocity_mps = s.vector<2>("velocity_mps", t.velocity_mps, -30.0, 30.0);
+    t.yaw_deg = s.number("yaw_deg", t.yaw_deg, -3600.0, 3600.0);
+    t.gimbal_pitch_deg = s.number("gimbal_pitch_deg", t.gimbal_pitch_deg, -30.0, 30.0);
+    t.gimbal_roll_deg = s.number("gimbal_roll_deg", t.gimbal_roll_deg, -30.0, 30.0);
     s.reject_unused();
   }
   {
     Section s = top.child("marker");
     MarkerPlacement& m = d.marker;
-    m.enabled = s.boolean("enabled", true);
-    m.x_m = s.number("x_m", 0.0, -1000.0, 1000.0);
-    m.y_m = s.number("y_m", 0.0, -1000.0, 1000.0);
-    m.yaw_deg = s.number("yaw_deg", 0.0, -3600.0, 3600.0);
-    m.size_m = s.number("size_m", 1.0, 0.05, 20.0);
+    m.enabled = s.boolean("enabled", m.enabled);
+    m.x_m = s.number("x_m", m.x_m, -1000.0, 1000.0);
+    m.y_m = s.number("y_m", m.y_m, -1000.0, 1000.0);
+    m.yaw_deg = s.number("yaw_deg", m.yaw_deg, -3600.0, 3600.0);
+    m.size_m = s.number("size_m", m.size_m, 0.05, 20.0);
     const std::string type = s.option("type", "landing", {"landing", "apriltag", "aruco"});
     m.type = type == "landing" ? MarkerType::kLanding : type == "apriltag" ? MarkerType::kAprilTag : MarkerType::kAruco;
-    m.tag_id = s.integer("tag_id", 0, 0, 586);
+    m.tag_id = s.integer("tag_id", m.tag_id, 0, 586);
     if (m.type != MarkerType::kLanding) {
       try {
         m.tag = make_tag_grid(type, m.tag_id);
@@ -338,15 +338,15 @@ render::SceneDescription parse(const YAML::Node& root, const std::string& file, 
     GroundSpec& g = d.ground;
     g.shape = s.option("shape", "plane", {"plane", "heightfield"}) == "plane" ? GroundShape::kPlane
                                                                               : GroundShape::kHeightField;
-    g.extent_m = s.number("extent_m", 4000.0, 10.0, 100000.0);
+    g.extent_m = s.number("extent_m", g.extent_m, 10.0, 100000.0);
     const std::string family = s.option(
-        "texture", "grass", {"grass", "asphalt", "concrete", "soil", "gravel", "uniform", "image"});
+        "texture", ground_family_name(g.texture.family), {"grass", "asphalt", "concrete", "soil", "gravel", "uniform", "image"});
     g.texture.family = *parse_ground_family(family);
-    g.texture.scale = s.number("texture_scale", 1.0, 0.01, 100.0);
-    g.texture.uniform_albedo = s.vector<3>("albedo", Eigen::Vector3d(0.3, 0.3, 0.3), 0.0, 1.0);
+    g.texture.scale = s.number("texture_scale", g.texture.scale, 0.01, 100.0);
+    g.texture.uniform_albedo = s.vector<3>("albedo", g.texture.uniform_albedo, 0.0, 1.0);
     const YAML::Node image_node = s.raw("image");
     g.texture.image_path = relative_to(file, s.text("image", ""));
-    g.texture.image_metres_per_pixel = s.number("image_m_per_px", 0.01, 1e-5, 10.0);
+    g.texture.image_metres_per_pixel = s.number("image_m_per_px", g.texture.image_metres_per_pixel, 1e-5, 10.0);
     if (g.texture.family == GroundFamily::kImage) {
       if (g.texture.image_path.empty())
         s.fail(s.node(), s.key_path("image"), "texture 'image' needs an image file");
@@ -354,13 +354,13 @@ render::SceneDescription parse(const YAML::Node& root, const std::string& file, 
         s.fail(image_node, s.key_path("image"), "no such file: " + g.texture.image_path);
     }
     Section h = s.child("heightfield");
-    g.heightfield_extent_m = h.number("extent_m", 400.0, 4.0, 5000.0);
-    g.heightfield_cell_m = h.number("cell_m", 1.0, 0.05, 50.0);
+    g.heightfield_extent_m = h.number("extent_m", g.heightfield_extent_m, 4.0, 5000.0);
+    g.heightfield_cell_m = h.number("cell_m", g.heightfield_cell_m, 0.05, 50.0);
     if (g.heightfield_extent_m / g.heightfield_cell_m > 4096)
       h.fail(h.node(), h.key_path("cell_m"), "more than 4096 cells per side");
-    g.heightfield_amplitude_m = h.number("amplitude_m", 0.4, 0.0, 50.0);
-    g.heightfield_wavelength_m = h.number("wavelength_m", 25.0, 0.1, 1000.0);
-    g.flat_radius_m = h.number("flat_radius_m", 1.5, 0.0, 100.0);
+    g.heightfield_amplitude_m = h.number("amplitude_m", g.heightfield_amplitude_m, 0.0, 50.0);
+    g.heightfield_wavelength_m = h.number("wavelength_m", g.heightfield_wavelength_m, 0.1, 1000.0);
+    g.flat_radius_m = h.number("flat_radius_m", g.flat_radius_m, 0.0, 100.0);
     h.reject_unused();
     s.reject_unused();
   }
@@ -378,11 +378,11 @@ render::SceneDescription parse(const YAML::Node& root, const std::string& file, 
         YAML::Node item_resolved(YAML::NodeType::Map);
         Section b(list[i], "boxes[" + std::to_string(i) + "]", file, item_resolved, seed, sequence);
         BoxObject box;
-        box.centre_m.x() = b.number("x_m", 0.0, -1000.0, 1000.0);
-        box.centre_m.y() = b.number("y_m", 0.0, -1000.0, 1000.0);
-        box.size_m = b.vector<3>("size_m", Eigen::Vector3d(1, 1, 1), 0.001, 100.0);
-        box.yaw_deg = b.number("yaw_deg", 0.0, -3600.0, 3600.0);
-        box.albedo = b.vector<3>("albedo", Eigen::Vector3d(0.5, 0.5, 0.5), 0.0, 1.0);
+        box.centre_m.x() = b.number("x_m", box.centre_m.x(), -1000.0, 1000.0);
+        box.centre_m.y() = b.number("y_m", box.centre_m.y(), -1000.0, 1000.0);
+        box.size_m = b.vector<3>("size_m", box.size_m, 0.001, 100.0);
+        box.yaw_deg = b.number("yaw_deg", box.yaw_deg, -3600.0, 3600.0);
+        box.albedo = b.vector<3>("albedo", box.albedo, 0.0, 1.0);
         b.reject_unused();
         d.boxes.push_back(box);
         out.push_back(item_resolved);
@@ -390,7 +390,7 @@ render::SceneDescription parse(const YAML::Node& root, const std::string& file, 
     }
     resolved["boxes"] = out;
   }
-  d.drone_shadow = top.boolean("drone_shadow", true);
+  d.drone_shadow = top.boolean("drone_shadow", d.drone_shadow);
   {
     const YAML::Node list = top.get("decals");
     YAML::Node out(YAML::NodeType::Sequence);
@@ -405,12 +405,12 @@ render::SceneDescription parse(const YAML::Node& root, const std::string& file, 
         Decal decal;
         const std::string kind = c.option("kind", "disc", {"disc", "ring", "decoy"});
         decal.kind = kind == "disc" ? DecalKind::kDisc : kind == "ring" ? DecalKind::kRing : DecalKind::kDecoy;
-        decal.centre_m.x() = c.number("x_m", 0.0, -1000.0, 1000.0);
-        decal.centre_m.y() = c.number("y_m", 0.0, -1000.0, 1000.0);
-        decal.radius_m = c.number("radius_m", 0.5, 0.01, 20.0);
-        decal.inner_ratio = c.number("inner_ratio", 0.6, 0.0, 0.99);
-        decal.yaw_deg = c.number("yaw_deg", 0.0, -3600.0, 3600.0);
-        decal.albedo = c.number("albedo", 0.85, 0.0, 1.0);
+        decal.centre_m.x() = c.number("x_m", decal.centre_m.x(), -1000.0, 1000.0);
+        decal.centre_m.y() = c.number("y_m", decal.centre_m.y(), -1000.0, 1000.0);
+        decal.radius_m = c.number("radius_m", decal.radius_m, 0.01, 20.0);
+        decal.inner_ratio = c.number("inner_ratio", decal.inner_ratio, 0.0, 0.99);
+        decal.yaw_deg = c.number("yaw_deg", decal.yaw_deg, -3600.0, 3600.0);
+        decal.albedo = c.number("albedo", decal.albedo, 0.0, 1.0);
         c.reject_unused();
         d.decals.push_back(decal);
         out.push_back(item_resolved);
@@ -533,63 +533,63 @@ render::SceneDescription parse(const YAML::Node& root, const std::string& file, 
     const std::string date = s.text("date", "2017-09-20");
     if (std::string e = parse_date(date, l.time); !e.empty())
       s.fail(s.raw("date"), s.key_path("date"), e);
-    l.time.utc_offset_h = s.number("utc_offset_h", 9.0, -14.0, 14.0);
-    l.latitude_deg = s.number("latitude_deg", 37.5585, -90.0, 90.0);
-    l.longitude_deg = s.number("longitude_deg", 126.9986, -180.0, 180.0);
-    l.turbidity = s.number("turbidity", 3.0, 1.7, 10.0);
-    l.cloud_cover = s.number("cloud_cover", 0.0, 0.0, 1.0);
-    l.shadows = s.boolean("shadows", true);
+    l.time.utc_offset_h = s.number("utc_offset_h", l.time.utc_offset_h, -14.0, 14.0);
+    l.latitude_deg = s.number("latitude_deg", l.latitude_deg, -90.0, 90.0);
+    l.longitude_deg = s.number("longitude_deg", l.longitude_deg, -180.0, 180.0);
+    l.turbidity = s.number("turbidity", l.turbidity, 1.7, 10.0);
+    l.cloud_cover = s.number("cloud_cover", l.cloud_cover, 0.0, 1.0);
+    l.shadows = s.boolean("shadows", l.shadows);
     s.reject_unused();
   }
   {
     Section s = top.child("wind");
-    d.wind.mean_mps = s.number("mean_mps", 0.0, 0.0, 10.0);
-    d.wind.direction_deg = s.number("direction_deg", 0.0, -3600.0, 3600.0);
-    d.wind.gust_mps = s.number("gust_mps", -1.0, -1.0, 10.0);
-    d.wind.gimbal_stabilization = s.number("gimbal_stabilization", 0.95, 0.0, 1.0);
+    d.wind.mean_mps = s.number("mean_mps", d.wind.mean_mps, 0.0, 10.0);
+    d.wind.direction_deg = s.number("direction_deg", d.wind.direction_deg, -3600.0, 3600.0);
+    d.wind.gust_mps = s.number("gust_mps", d.wind.gust_mps, -1.0, 10.0);
+    d.wind.gimbal_stabilization = s.number("gimbal_stabilization", d.wind.gimbal_stabilization, 0.0, 1.0);
     s.reject_unused();
   }
   {
     Section s = top.child("exposure");
     const std::string mode = s.option("mode", "key", {"key", "auto", "manual"});
     d.exposure.mode = mode == "key" ? ExposureMode::kKey : mode == "auto" ? ExposureMode::kAuto : ExposureMode::kManual;
-    d.exposure.aperture_f = s.number("aperture_f", 2.8, 1.0, 22.0);
-    d.exposure.shutter_s = s.number("shutter_s", 0.0, 0.0, 8.0);
+    d.exposure.aperture_f = s.number("aperture_f", d.exposure.aperture_f, 1.0, 22.0);
+    d.exposure.shutter_s = s.number("shutter_s", d.exposure.shutter_s, 0.0, 8.0);
     if (d.exposure.mode == ExposureMode::kManual && d.exposure.shutter_s < 1.0 / 8000.0)
       s.fail(s.raw("shutter_s"), s.key_path("shutter_s"), "manual exposure needs a shutter of 1/8000 s to 8 s");
-    d.exposure.iso = s.number("iso", 100.0, 100.0, 3200.0);
-    d.exposure.rolling_shutter_s = s.number("rolling_shutter_s", 0.0, 0.0, 0.1);
-    d.exposure.max_shutter_s = s.number("max_shutter_s", 1.0 / 30.0, 1.0 / 8000.0, 8.0);
-    d.exposure.ae_time_constant_s = s.number("ae_time_constant_s", 0.3, 0.001, 10.0);
-    d.exposure.ae_initial_error_ev = s.number("ae_initial_error_ev", 0.7, -5.0, 5.0);
-    d.exposure.vignetting = s.number("vignetting", 0.0, 0.0, 1.0);
+    d.exposure.iso = s.number("iso", d.exposure.iso, 100.0, 3200.0);
+    d.exposure.rolling_shutter_s = s.number("rolling_shutter_s", d.exposure.rolling_shutter_s, 0.0, 0.1);
+    d.exposure.max_shutter_s = s.number("max_shutter_s", d.exposure.max_shutter_s, 1.0 / 8000.0, 8.0);
+    d.exposure.ae_time_constant_s = s.number("ae_time_constant_s", d.exposure.ae_time_constant_s, 0.001, 10.0);
+    d.exposure.ae_initial_error_ev = s.number("ae_initial_error_ev", d.exposure.ae_initial_error_ev, -5.0, 5.0);
+    d.exposure.vignetting = s.number("vignetting", d.exposure.vignetting, 0.0, 1.0);
     s.reject_unused();
   }
   {
     Section s = top.child("atmosphere");
-    d.atmosphere.fog_visibility_m = s.number("fog_visibility_m", 0.0, 0.0, 1e6);
+    d.atmosphere.fog_visibility_m = s.number("fog_visibility_m", d.atmosphere.fog_visibility_m, 0.0, 1e6);
     if (d.atmosphere.fog_visibility_m > 0.0 && d.atmosphere.fog_visibility_m < 10.0)
       s.fail(s.raw("fog_visibility_m"), s.key_path("fog_visibility_m"), "must be 0 (no fog) or at least 10 m");
     s.reject_unused();
   }
   {
     Section s = top.child("sensor");
-    d.sensor.noise = s.boolean("noise", false);
-    d.sensor.iso = s.number("iso", 100.0, 100.0, 3200.0);
-    d.sensor.full_well_e = s.number("full_well_e", 4500.0, 100.0, 1e6);
-    d.sensor.read_noise_e = s.number("read_noise_e", 3.0, 0.0, 100.0);
+    d.sensor.noise = s.boolean("noise", d.sensor.noise);
+    d.sensor.iso = s.number("iso", d.sensor.iso, 100.0, 3200.0);
+    d.sensor.full_well_e = s.number("full_well_e", d.sensor.full_well_e, 100.0, 1e6);
+    d.sensor.read_noise_e = s.number("read_noise_e", d.sensor.read_noise_e, 0.0, 100.0);
     s.reject_unused();
   }
   {
     Section s = top.child("render");
     RenderSettings& r = d.render;
-    r.samples_per_pixel = s.integer("samples_per_pixel", 4, 1, 1024);
-    r.filter_radius_px = s.number("filter_radius_px", 1.0, 0.0, 4.0);
-    r.tile_size_px = s.integer("tile_size_px", 32, 4, 512);
+    r.samples_per_pixel = s.integer("samples_per_pixel", r.samples_per_pixel, 1, 1024);
+    r.filter_radius_px = s.number("filter_radius_px", r.filter_radius_px, 0.0, 4.0);
+    r.tile_size_px = s.integer("tile_size_px", r.tile_size_px, 4, 512);
     if (r.tile_size_px % 4 != 0)
       s.fail(s.raw("tile_size_px"), s.key_path("tile_size_px"), "must be a multiple of 4");
-    r.exposure_key = s.number("exposure_key", 0.85, 0.01, 10.0);
-    r.exposure_ev = s.number("exposure_ev", 0.0, -10.0, 10.0);
+    r.exposure_key = s.number("exposure_key", r.exposure_key, 0.01, 10.0);
+    r.exposure_ev = s.number("exposure_ev", r.exposure_ev, -10.0, 10.0);
     r.white_balance = s.option("white_balance", "auto", {"auto", "daylight"}) == "auto"
                           ? WhiteBalance::kAuto
                           : WhiteBalance::kDaylight;
@@ -599,7 +599,7 @@ render::SceneDescription parse(const YAML::Node& root, const std::string& file, 
     Section s = top.child("output");
     d.output.format = s.option("format", "jpg", {"png", "jpg"}) == "png" ? ImageFormat::kPng
                                                                         : ImageFormat::kJpeg;
-    d.output.jpeg_quality = s.integer("jpeg_quality", 95, 1, 100);
+    d.output.jpeg_quality = s.integer("jpeg_quality", d.output.jpeg_quality, 1, 100);
     s.reject_unused();
   }
   top.reject_unused();

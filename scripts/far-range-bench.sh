@@ -32,13 +32,14 @@ fi
 echo "benchmark set: $("$LDY" track --input "$WORK/benchmark" --out "$WORK/benchmark.jsonl" 2>&1 | tail -1)"
 
 # 3. Stress sweeps from an empty track, offline and in real time.
+mkdir -p "$WORK/stress"
 for ground in concrete grass asphalt; do
   for seed in 11 12 13; do
     sweeps=altitude
     [ "$ground" = concrete ] && sweeps="altitude distractors"
-    "$LDY" stress --out "$WORK/stress/$ground-$seed" --sweeps $sweeps --methods ldy --realtime --ground "$ground" \
+    [ -f "$WORK/stress/$ground-$seed/stress.md" ] || "$LDY" stress --out "$WORK/stress/$ground-$seed" --sweeps $sweeps --methods ldy --realtime --ground "$ground" \
       --seed "$seed" > "$WORK/stress/$ground-$seed.log" 2>&1
-    grep '^| ldy' "$WORK/stress/$ground-$seed/report.md" | sed "s/^/stress $ground $seed: /"
+    grep '^| ldy' "$WORK/stress/$ground-$seed/stress.md" | sed "s/^/stress $ground $seed: /"
   done
 done
 

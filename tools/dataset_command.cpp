@@ -90,6 +90,9 @@ int run_merge(const std::string& out_dir, const std::vector<std::string>& shard_
     if (!quiet)
       std::fprintf(stderr, "ldy merge: %d sequences, %d images into %s\n", merged.sequences, merged.images,
                    out_dir.c_str());
+  } catch (const dataset::RefusedRequest& e) {
+    std::fprintf(stderr, "ldy merge: %s\n", e.what());
+    return 2;
   } catch (const std::exception& e) {
     std::fprintf(stderr, "ldy merge: %s\n", e.what());
     return 1;
@@ -120,8 +123,11 @@ int run_convert(const std::string& dir, const std::string& format, const std::st
     else if (format == "coco")
       o.format = dataset::ExportFormat::kCoco;
     else
-      throw std::runtime_error("--to must be yolo or coco");
+      throw dataset::RefusedRequest("--to must be yolo or coco, not '" + format + "'");
     dataset::convert(o);
+  } catch (const dataset::RefusedRequest& e) {
+    std::fprintf(stderr, "ldy convert: %s\n", e.what());
+    return 2;
   } catch (const std::exception& e) {
     std::fprintf(stderr, "ldy convert: %s\n", e.what());
     return 1;

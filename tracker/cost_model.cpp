@@ -35,7 +35,8 @@ double fit_cost_ms(const TrackerCostTable& table, double box_px) {
 }  // namespace
 
 double frame_cost_ms(const TrackerCostTable& table, const TrackerWork& work) {
-  double ms = table.frame_ms + table.ring_search_ms * work.ring_searches + table.profile_check_ms * work.profile_checks;
+  double ms = table.frame_ms + table.ring_search_ms * work.ring_searches + table.profile_check_ms * work.profile_checks +
+              table.wedge_profile_ms * work.wedge_profiles;
   for (int side : work.detector_inputs) ms += detector_cost_ms(table, side);
   for (double box : work.fit_boxes_px) ms += fit_cost_ms(table, box);
   return ms;

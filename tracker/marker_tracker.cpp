@@ -147,9 +147,16 @@ TrackResult MarkerTracker::process(const cv::Mat& bgr, double time_s) {
   t = Clock::now();
   std::optional<ImageDetection> chosen_detection;
   std::optional<MarkerFit> fit_at_prediction;  // the fit that stood in for a missed detection
+  std::optional<MarkerFit> fit_of_chosen;      // the chosen box's fit, where it was taken already
   if (tracking || options_.full_frame_every_frame) {
     const std::vector<ImageDetection> detections = detect(window, input_size);
     // The best detection that passes the gate (the plain flow: the best one).
+    // While tracking with the fit, where that box is large enough to show the
+    // wedge and the fit does not find it there, the next gated boxes are
+    // tried, and the first in which the fit finds it wins: a decoy beside
+    // the marker can outscore it in the crop (0.28 against 0.2 at 20 m, after
+    // skipped frames have widened the gate).
+    std::vector<ImageDetection> gated;
     for (const ImageDetection& d : detections) {
       if (kalman_.initialised()) {
         if (d.confidence < options_.track_confidence) break;  // sorted by confidence
@@ -170,8 +177,28 @@ TrackResult MarkerTracker::process(const cv::Mat& bgr, double time_s) {
       } else if (d.confidence < options_.acquire_confidence) {
         break;
       }
-      chosen_detection = d;
-      break;
+      gated.push_back(d);
+      if (!fit_enabled || !tracking) break;
+    }
+    constexpr size_t kWedgeAlternatives = 3;  // gated boxes tried after the best
+    std::optional<MarkerFit> best_fit;
+    for (size_t k = 0; gated.size() > 1 && k < gated.size() && k <= kWedgeAlternatives; ++k) {
+      const auto& b = gated[k].bbox_px;
+      if (std::min(b[2] - b[0], b[3] - b[1]) < options_.wedge_required_px) {
+        if (k == 0) break;  // the best is too small to show it
+        continue;
+      }
+      const MarkerFit fit = fit_in(gray_mean(bgr, marker_fit_region(b, bgr.size()), gray_), b);
+      if (k == 0) best_fit = fit;
+      if (fit.found && fit.direction_deg) {
+        chosen_detection = gated[k];
+        fit_of_chosen = fit;
+        break;
+      }
+    }
+    if (!chosen_detection && !gated.empty()) {
+      chosen_detection = gated.front();
+      fit_of_chosen = best_fit;
     }
     // The network missed a held marker large enough for the fit: where the
     // fit finds the pattern, wedge and all, at the prediction, that is the
@@ -204,6 +231,7 @@ TrackResult MarkerTracker::process(const cv::Mat& bgr, double time_s) {
     // fit cannot see it).
     auto wedge_on_frame = [&](const std::array<double, 4>& b) {
       const auto t0 = Clock::now();
+      ++result.work.wedge_profiles;
       const WedgeProfile seen = wedge_profile(gray_mean(bgr, marker_fit_region(b, bgr.size()), gray_), b);
       result.times.profile_ms += ms_since(t0);
       return seen.valid && shows_wedge(seen);
@@ -363,7 +391,7 @@ TrackResult MarkerTracker::process(const cv::Mat& bgr, double time_s) {
     std::optional<double> fitted_extent;  // the sheet's axis-aligned extent, px, where fitted
     if (use_fit) {
       t = Clock::now();
-      const MarkerFit fit = fit_at_prediction ? *fit_at_prediction : fit_in(*gray, b);
+      const MarkerFit fit = fit_at_prediction ? *fit_at_prediction : fit_of_chosen ? *fit_of_chosen : fit_in(*gray, b);
       result.times.profile_ms += ms_since(t);
       fitted = fit.found && std::hypot(fit.center_px[0] - box_centre.x(), fit.center_px[1] - box_centre.y()) <
                                 0.25 * std::max(b[2] - b[0], b[3] - b[1]);
@@ -416,6 +444,7 @@ TrackResult MarkerTracker::process(const cv::Mat& bgr, double time_s) {
     if (need_evidence && !confirmed_) {
       // The wedge's evidence summed over the last detections.
       t = Clock::now();
+      ++result.work.wedge_profiles;
       const WedgeProfile seen = wedge_profile(*gray, b);
       if (seen.valid) {
         recent_profiles_.push_back(seen);

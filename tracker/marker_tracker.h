@@ -158,6 +158,7 @@ struct TrackerWork {
   std::vector<double> fit_boxes_px;    // the box's longer side of each pattern fit
   int ring_searches = 0;               // native-resolution ring proposal passes
   int profile_checks = 0;              // Profile Checker v1/v2 runs
+  int wedge_profiles = 0;              // wedge evidence taken (tracker/marker_fit.h, wedge_profile)
 };
 
 struct TrackResult {

@@ -133,6 +133,10 @@ TEST(Generate, ThreeShardsMergedEqualOneRunByteForByte) {
   EXPECT_NE(run_merge(fresh("bad_merge").string(), {shards[0], other.out_dir}, true), 0);
   // The same shard twice is refused.
   EXPECT_NE(run_merge(fresh("twice").string(), {shards[0], shards[0]}, true), 0);
+  // No shards, or a folder that holds something else: refused (exit 2), as a
+  // bad option is; a failure exits 1.
+  EXPECT_EQ(run_merge(fresh("none").string(), {}, true), 2);
+  EXPECT_EQ(run_merge(whole.string(), shards, true), 2);
   // Two of the three shards: refused, with nothing written.
   const fs::path partial = fresh("two_of_three");
   ::testing::internal::CaptureStderr();
@@ -150,7 +154,7 @@ TEST(Generate, ThreeShardsMergedEqualOneRunByteForByte) {
   const testing::ProcessResult failed = testing::run_command(command + ")");
   ASSERT_NE(failed.status, 0) << failed.output;
   EXPECT_NE(failed.output.find("File too large"), std::string::npos) << failed.output;
-  EXPECT_NE(run_merge(retried.string(), {shards[0], shards[1]}, true), 0);
+  EXPECT_EQ(run_merge(retried.string(), {shards[0], shards[1]}, true), 2);  // refused: exit 2
   ASSERT_EQ(run_merge(retried.string(), shards, true), 0);
   const auto c = tree(retried);
   ASSERT_EQ(a.size(), c.size());
@@ -432,7 +436,9 @@ TEST_F(Validate, ConvertsToYoloAndCocoAndRefusesAnUnknownFormat) {
   const auto doc = nlohmann::json::parse(slurp(coco / "annotations" / "instances_all.json"));
   EXPECT_EQ(doc["images"].size(), 6u);
   const fs::path bad = fresh("bad_format");
-  EXPECT_EQ(run_convert(clean_.string(), "darknet", bad.string(), false), 1);
+  EXPECT_EQ(run_convert(clean_.string(), "darknet", bad.string(), false), 2);  // a bad option: exit 2
+  EXPECT_EQ(run_convert(clean_.string(), "yolo", yolo.string(), false), 2);     // a folder not empty: exit 2
+  EXPECT_EQ(run_convert((clean_ / "no_such_set").string(), "yolo", fresh("from_nothing").string(), false), 1);  // a failure
   EXPECT_FALSE(fs::exists(bad));
 }
 

@@ -55,14 +55,17 @@ TEST(Acquisition, AFarMarkerIsVerifiedOnceNotAtEachOfItsProposals) {
   EXPECT_LT(std::hypot((*first.center_px)[0] - (*f.truth[0].center_px)[0],
                        (*first.center_px)[1] - (*f.truth[0].center_px)[1]),
             1.5);
-  // One ring search, then two verifications at 96 px: the marker (its
-  // wedge found) and a blob of the concrete 330 px away (confidence 0.54, no
-  // wedge). The marker's rings answer at other points up to 10 px from its
-  // centre, which used to be verified again as further candidates, and all of
-  // them ranked again at 128 px; a candidate with the wedge now outranks any
-  // without it, so nothing is ranked again. (Before: 96, 96, 96, 128, 128, 128.)
+  // One ring search, then three verifications at 96 px, one per proposal
+  // (proposals_verified_per_frame): the marker (its wedge found), a blob of
+  // the concrete 330 px away (confidence 0.54, no wedge) and a third spot,
+  // which the proposals' threshold of 5 gray levels (12 before the wedge
+  // evidence, when this frame verified two) lets through. The marker's rings
+  // answer at other points up to 10 px from its centre, which used to be
+  // verified again as further candidates, and all of them ranked again at
+  // 128 px; a candidate with the wedge now outranks any without it, so
+  // nothing is ranked again. (Before: 96, 96, 96, 128, 128, 128.)
   EXPECT_EQ(first.work.ring_searches, 1);
-  EXPECT_EQ(first.work.detector_inputs, (std::vector<int>{96, 96}));
+  EXPECT_EQ(first.work.detector_inputs, (std::vector<int>{96, 96, 96}));
 }
 
 TEST(Acquisition, PreparingForTheFrameSizeChangesNoResult) {

@@ -35,6 +35,11 @@ TEST(CostModel, AFramesCostSumsItsStages) {
   work.fit_boxes_px = {30.0};  // halfway between 20 and 40
   EXPECT_NEAR(frame_cost_ms(table, work),
               table.frame_ms + 25.1 + (0.55 + 1.60) / 2 + table.ring_search_ms + 2 * table.profile_check_ms, 1e-12);
+  work.wedge_profiles = 3;
+  EXPECT_NEAR(frame_cost_ms(table, work),
+              table.frame_ms + 25.1 + (0.55 + 1.60) / 2 + table.ring_search_ms + 2 * table.profile_check_ms +
+                  3 * table.wedge_profile_ms,
+              1e-12);
 }
 
 }  // namespace
