@@ -59,3 +59,13 @@ done
 # 5. README command 1's descent in real time.
 [ -f "$WORK/descent/groundtruth.jsonl" ] || { rm -rf "$WORK/descent"; "$LDY" render --out "$WORK/descent" --quiet; }
 echo "descent, real time: $("$LDY" track --input "$WORK/descent" --out "$WORK/descent.jsonl" --realtime 2>&1 | tail -2 | tr '\n' ' ')"
+
+# 6. Bright concrete under key exposure, 50 m to 10 m (afternoon-far with
+# exposure mode key), three unseen seeds, offline.
+mkdir -p "$WORK/key-concrete"
+sed -e 's/^\(  mode:\) auto .*/\1 key/' scenes/afternoon-far.yaml > "$WORK/key-concrete/scene.yaml"
+for seed in 1001 1002 1003; do
+  out="$WORK/key-concrete/$seed"
+  [ -f "$out/groundtruth.jsonl" ] || { rm -rf "$out"; "$LDY" render --scene "$WORK/key-concrete/scene.yaml" --seed "$seed" --out "$out" --quiet; }
+  echo "key exposure, concrete, seed $seed: $("$LDY" track --input "$out" --out "$out.jsonl" 2>&1 | tail -1)"
+done

@@ -24,7 +24,7 @@ struct TrackerCostTable {
                                                    {80, 2.20}, {140, 2.66}, {200, 3.13}};
   double ring_search_ms = 6.25;   // ring proposals on a 1280 x 720 frame
   double profile_check_ms = 1.0;  // Profile Checker v2 on a large box
-  double wedge_profile_ms = 0.3;  // the wedge evidence on one box (BM_WedgeProfile)
+  double wedge_profile_ms = 0.46;  // the wedge evidence on one box (BM_WedgeProfile, 14-20 px)
   double frame_ms = 1.5;          // per frame: gray regions, Kalman, crop copies
 };
 
