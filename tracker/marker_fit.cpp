@@ -245,9 +245,8 @@ FitState refine(const Level& level, const std::vector<ModelPoint>& points, Pose 
 // outer disc. The score is the contrast of the frame's angular means on the
 // bright radii against the dark ones: off centre, or at the wrong scale,
 // samples fall into the other zones and the contrast drops.
-// `fine` takes 16 angles per radius, else 8 (every other one); without
-// `centre_disc` the bright centre's radii are left out.
-double radial_score(const Level& level, double cx, double cy, double s, bool fine, bool centre_disc = true) {
+// `fine` takes 16 angles per radius, else 8 (every other one).
+double radial_score(const Level& level, double cx, double cy, double s, bool fine) {
   static constexpr double kBright[] = {0.03, 0.06, 0.32, 0.36, 0.40, 0.44};
   static constexpr double kDark[] = {0.13, 0.16, 0.19, 0.22, 0.25};
   constexpr int kAngles = 16;
@@ -276,10 +275,9 @@ double radial_score(const Level& level, double cx, double cy, double s, bool fin
     return true;
   };
   double bright = 0.0, dark = 0.0, m = 0.0;
-  const size_t first_bright = centre_disc ? 0 : 2;  // kBright[0..1] lie in the centre disc
-  for (size_t k = first_bright; k < std::size(kBright); ++k) {
-    if (!ring_mean(kBright[k], &m)) return -1e30;
-    bright += m / static_cast<double>(std::size(kBright) - first_bright);
+  for (double r : kBright) {
+    if (!ring_mean(r, &m)) return -1e30;
+    bright += m / std::size(kBright);
   }
   for (double r : kDark) {
     if (!ring_mean(r, &m)) return -1e30;
@@ -294,7 +292,7 @@ double radial_score(const Level& level, double cx, double cy, double s, bool fin
 // refined on a grid a quarter as coarse where that contrast reaches
 // `min_contrast`; returns the first grid's best contrast.
 double search_centre_scale(const Level& search, const std::array<double, 4>& box, double min_contrast,
-                           double smallest_ratio, bool centre_disc, Pose* pose) {
+                           double smallest_ratio, Pose* pose) {
   const double bw = box[2] - box[0], bh = box[3] - box[1];
   const double side = 0.5 * (bw + bh);
   const double bcx = 0.5 * (box[0] + box[2]), bcy = 0.5 * (box[1] + box[3]);
@@ -310,7 +308,7 @@ double search_centre_scale(const Level& search, const std::array<double, 4>& box
     for (int j = -3; j <= 3; ++j)
       for (int i = -3; i <= 3; ++i) {
         const double cx = bcx + 0.08 * i * side, cy = bcy + 0.08 * j * side;
-        const double score = radial_score(search, cx, cy, width, false, centre_disc);
+        const double score = radial_score(search, cx, cy, width, false);
         if (score > best) best = score, pose->cx = cx, pose->cy = cy, pose->s = width;
       }
   }
@@ -323,7 +321,7 @@ double search_centre_scale(const Level& search, const std::array<double, 4>& box
     for (int j = -3; j <= 3; ++j)
       for (int i = -3; i <= 3; ++i) {
         const double cx = around.cx + 0.02 * i * side, cy = around.cy + 0.02 * j * side;
-        const double score = radial_score(search, cx, cy, scale * around.s, true, centre_disc);
+        const double score = radial_score(search, cx, cy, scale * around.s, true);
         if (score > best) best = score, pose->cx = cx, pose->cy = cy, pose->s = scale * around.s;
       }
   return coarse_best;
@@ -400,7 +398,7 @@ MarkerFit fit_marker(const cv::Mat& gray, const std::array<double, 4>& box, cons
   // 1. Centre and scale: the best radial match around the box centre.
   const Level search = make_level(gray, roi, sigma_search);
   Pose pose;
-  if (!(search_centre_scale(search, box, options.min_contrast / 2, 0.7, true, &pose) >= options.min_contrast / 2)) return result;
+  if (!(search_centre_scale(search, box, options.min_contrast / 2, 0.7, &pose) >= options.min_contrast / 2)) return result;
 
   // 2. Rotation from the wedge, 3. the fit, coarse then fine.
   const double sigma_coarse = std::max(0.7, 0.03 * pose.s);
@@ -479,10 +477,7 @@ WedgeProfile wedge_profile(const cv::Mat& gray, const std::array<double, 4>& box
   const Level search = make_level(gray, roi, search_sigma_px(0.5 * (bw + bh)));
   // Down to half the box: a far marker's network box is often larger than the
   // sheet turned in it.
-  // Under 12 px the centre disc (a radius of 0.1 W, under 1.2 px) blurs into
-  // the ring, and searching for it drew the width down to the range's end.
-  const bool centre_disc = 0.5 * (bw + bh) >= 12.0;
-  if (!(search_centre_scale(search, box, kMinContrast, 0.5, centre_disc, &pose) >= kMinContrast)) return result;
+  if (!(search_centre_scale(search, box, kMinContrast, 0.5, &pose) >= kMinContrast)) return result;
   const Level level = make_level(gray, roi, std::max(0.6, 0.04 * pose.s));
   static constexpr double kRing[] = {0.15, 0.19, 0.23};
   static constexpr double kDisc[] = {0.34, 0.39, 0.44};

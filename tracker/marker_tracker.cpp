@@ -86,12 +86,11 @@ void MarkerTracker::prepare(const cv::Size& frame_size) {
     detector_.detect(blank, cv::Rect(0, 0, std::min(size, blank.cols), std::min(size, blank.rows)), size);
 }
 
-bool MarkerTracker::shows_wedge(const WedgeProfile& profile, int detections) const {
+bool MarkerTracker::shows_wedge(const WedgeProfile& profile) const {
   const WedgeStrength evidence = wedge_strength(profile);
   const bool both = evidence.z >= options_.wedge_evidence_z && evidence.ring_rise >= options_.wedge_evidence_turn &&
                     evidence.disc_fall >= options_.wedge_evidence_turn;
   const bool disc_alone = profile.width_px < options_.wedge_evidence_small_px &&
-                          detections >= options_.wedge_evidence_small_detections &&
                           evidence.disc_z >= options_.wedge_evidence_small_z &&
                           evidence.disc_fall >= options_.wedge_evidence_small_fall && evidence.ring_rise >= 0.0;
   return both || disc_alone;
@@ -235,7 +234,7 @@ TrackResult MarkerTracker::process(const cv::Mat& bgr, double time_s) {
       ++result.work.wedge_profiles;
       const WedgeProfile seen = wedge_profile(gray_mean(bgr, marker_fit_region(b, bgr.size()), gray_), b);
       result.times.profile_ms += ms_since(t0);
-      return seen.valid && shows_wedge(seen, 1);
+      return seen.valid && shows_wedge(seen);
     };
     auto verify = [&](const Eigen::Vector2d& centre, double size, int crop_input) -> std::optional<Verified> {
       const cv::Rect crop = square_around(centre, options_.crop_factor * size);
@@ -458,7 +457,7 @@ TrackResult MarkerTracker::process(const cv::Mat& bgr, double time_s) {
         sum.contrast += p.contrast;
         sum.width_px += p.width_px / static_cast<double>(recent_profiles_.size());
       }
-      if (!recent_profiles_.empty() && shows_wedge(sum, static_cast<int>(recent_profiles_.size()))) confirmed_ = true;
+      if (!recent_profiles_.empty() && shows_wedge(sum)) confirmed_ = true;
       result.times.profile_ms += ms_since(t);
     }
     const bool confirmed = confirmed_;

@@ -92,8 +92,7 @@ struct TrackerOptions {
   // wedge_evidence_small_px (whose ring, under 2.3 px in radius, blurs into
   // the centre disc), once the disc's fall alone reaches
   // wedge_evidence_small_fall and wedge_evidence_small_z, with no fall of the
-  // ring, summed over at least wedge_evidence_small_detections detections (one
-  // look-alike's frame of 9 px passed it alone); or once the fit has found the wedge on wedge_confirmed_detections
+  // ring; or once the fit has found the wedge on wedge_confirmed_detections
   // detections. Until then it is held (cropped, predicted) but output as
   // lost, and after unconfirmed_drop_detections detections it is dropped and
   // its place not searched again for rejected_memory_frames. Measured over 8
@@ -107,7 +106,6 @@ struct TrackerOptions {
   double wedge_evidence_small_px = 10.0;
   double wedge_evidence_small_z = 6.0;
   double wedge_evidence_small_fall = 0.45;
-  int wedge_evidence_small_detections = 2;  // the disc's fall alone: summed over at least this many
   int wedge_evidence_detections = 8;
   // Acquiring, a candidate in which the wedge is seen on its frame ranks
   // with those in which the fit finds it, and passes with a confidence from
@@ -196,8 +194,7 @@ class MarkerTracker {
  private:
   void drop_track();  // the track ends; the search starts again
   // The wedge_evidence rules on a profile (one detection's, or a sum).
-  // `detections`: how many profiles were summed.
-  bool shows_wedge(const WedgeProfile& profile, int detections) const;
+  bool shows_wedge(const WedgeProfile& profile) const;
 
   Detector& detector_;
   TrackerOptions options_;
