@@ -172,23 +172,13 @@ BENCHMARK(BM_WedgeProfile)->ArgName("width")->Arg(8)->Arg(14)->Arg(20)->Arg(40)
     ->Unit(benchmark::kMillisecond)->UseRealTime();
 
 void BM_MarkerFit(benchmark::State& state) {
-  descent_video();
-  const fs::path frames = fs::temp_directory_path() / "ldy_bench_descent" / "frames";
-  const auto truth = annotations::read_records((frames / "groundtruth.jsonl").string());
-  const annotations::FrameRecord* nearest = nullptr;
-  for (const auto& t : truth)
-    if (t.marker_width_px && t.bbox_px &&
-        (!nearest || std::abs(*t.marker_width_px - state.range(0)) < std::abs(*nearest->marker_width_px - state.range(0))))
-      nearest = &t;
-  if (!nearest) return state.SkipWithError("no frame with a marker");
-  const cv::Mat bgr = cv::imread((frames / nearest->image).string());
-  cv::Mat gray;
-  cv::transform(bgr, gray, cv::Matx13f(1.0f / 3, 1.0f / 3, 1.0f / 3));
+  const auto f = frame_nearest(static_cast<double>(state.range(0)));
+  if (!f) return state.SkipWithError("no frame with a marker");
   cv::setNumThreads(2);
   int found = 0;
-  for (auto _ : state) found += tracker::fit_marker(gray, *nearest->bbox_px).found;
+  for (auto _ : state) found += tracker::fit_marker(f->gray, f->box).found;
   state.counters["found"] = benchmark::Counter(found, benchmark::Counter::kAvgIterations);
-  state.counters["width_px"] = *nearest->marker_width_px;
+  state.counters["width_px"] = f->width_px;
 }
 BENCHMARK(BM_MarkerFit)->ArgName("width")->Arg(14)->Arg(20)->Arg(40)->Arg(80)->Arg(140)->Arg(200)
     ->Unit(benchmark::kMillisecond)->UseRealTime();

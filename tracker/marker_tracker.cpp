@@ -156,6 +156,7 @@ TrackResult MarkerTracker::process(const cv::Mat& bgr, double time_s) {
     // tried, and the first in which the fit finds it wins: a decoy beside
     // the marker can outscore it in the crop (0.28 against 0.2 at 20 m, after
     // skipped frames have widened the gate).
+    constexpr size_t kWedgeAlternatives = 3;  // gated boxes tried after the best
     std::vector<ImageDetection> gated;
     for (const ImageDetection& d : detections) {
       if (kalman_.initialised()) {
@@ -178,9 +179,8 @@ TrackResult MarkerTracker::process(const cv::Mat& bgr, double time_s) {
         break;
       }
       gated.push_back(d);
-      if (!fit_enabled || !tracking) break;
+      if (!fit_enabled || !tracking || gated.size() > kWedgeAlternatives) break;
     }
-    constexpr size_t kWedgeAlternatives = 3;  // gated boxes tried after the best
     std::optional<MarkerFit> best_fit;
     for (size_t k = 0; gated.size() > 1 && k < gated.size() && k <= kWedgeAlternatives; ++k) {
       const auto& b = gated[k].bbox_px;
@@ -460,12 +460,11 @@ TrackResult MarkerTracker::process(const cv::Mat& bgr, double time_s) {
       if (!recent_profiles_.empty() && shows_wedge(sum)) confirmed_ = true;
       result.times.profile_ms += ms_since(t);
     }
-    const bool confirmed = confirmed_;
     if (!confirmed_) ++unconfirmed_detections_;
     // Held this long without showing the wedge: a look-alike.
     const bool never_confirmed = fit_enabled && options_.wedge_evidence && !confirmed_ &&
                                  unconfirmed_detections_ >= options_.unconfirmed_drop_detections;
-    const bool wedge_visible = fit_enabled && (fitted || !confirmed) &&
+    const bool wedge_visible = fit_enabled && (fitted || !confirmed_) &&
                                std::min(b[2] - b[0], b[3] - b[1]) >= options_.wedge_required_px && b[0] >= 2 &&
                                b[1] >= 2 && b[2] <= bgr.cols - 3 && b[3] <= bgr.rows - 3;
     no_wedge_frames_ = wedge_visible && !measured_direction ? no_wedge_frames_ + 1 : 0;
